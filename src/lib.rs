@@ -1,0 +1,21 @@
+//! flapopt: spring design for flexible flapping wings.
+//!
+//! Module map (physics is specified in MODEL.md, cited by section):
+//! - [`params`]: the problem file's physical sections and their validation;
+//! - [`physics`]: kinematics, plate structure, quasi-steady aerodynamics,
+//!   drive waveforms, and the assembled equations of motion;
+//! - [`integrate`]: Newmark time stepping and the periodic steady state;
+//! - [`simulate`]: one evaluation, rest → periodic state → cycle means;
+//! - [`optimize`]: generic constrained optimizers (they never see the wing);
+//! - [`io`]: problem files, overrides, JSON/CSV output.
+
+pub mod integrate;
+pub mod io;
+pub mod optimize;
+pub mod params;
+pub mod physics;
+pub mod simulate;
+pub mod test_models;
+
+pub use params::Params;
+pub use simulate::{simulate, SimError, SimResult};

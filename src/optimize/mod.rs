@@ -1,0 +1,5 @@
+//! Constrained optimizers over a generic [`ConstrainedProblem`].
+
+pub mod problem;
+
+pub use problem::{ConstrainedProblem, Evaluation};

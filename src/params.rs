@@ -1,0 +1,268 @@
+//! Model parameters: the problem file's physical sections, grouped as in the
+//! TOML schema (`[wing]`, `[hinge]`, `[thorax]`, `[drive]`, `[air]`,
+//! `[numerics]`). SI units; the unit is part of every field name.
+//!
+//! [`Params::validate`] is the one place that checks ranges; every error names
+//! the field, the value and the allowed range.
+
+use serde::{Deserialize, Serialize};
+
+/// All physical and numerical parameters of one simulation (MODEL.md §1–§6).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Params {
+    pub wing: Wing,
+    pub hinge: Hinge,
+    pub thorax: Thorax,
+    pub drive: Drive,
+    pub air: Air,
+    #[serde(default)]
+    pub numerics: Numerics,
+}
+
+/// The flat rectangular plate wing (MODEL.md §1).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Wing {
+    /// Span R.
+    pub span_m: f64,
+    /// Chord c.
+    pub chord_m: f64,
+    /// Plate thickness h.
+    pub thickness_m: f64,
+    /// Plate density ρ_w.
+    pub density_kg_m3: f64,
+    /// Young's modulus E.
+    pub youngs_modulus_pa: f64,
+    /// Poisson ratio ν.
+    pub poisson_ratio: f64,
+    /// Distance r_0 of the wing root from the flapping axis.
+    #[serde(default)]
+    pub root_offset_m: f64,
+}
+
+/// The wing-root pitch spring (MODEL.md §3).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Hinge {
+    pub k_alpha_nm_per_rad: f64,
+}
+
+/// How the thorax connects the driver to the wing (MODEL.md §5).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum ThoraxModel {
+    /// φ_w ≡ φ ("ignoring TM"): the rigid limit k_φ → ∞.
+    Rigid,
+    /// Series spring k_φ between driver and wing ("considering TM").
+    Compliant,
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Thorax {
+    pub model: ThoraxModel,
+    /// Series thorax stiffness k_φ (used by the compliant model only).
+    pub k_phi_nm_per_rad: f64,
+    /// Thorax driving mass m_r.
+    #[serde(default)]
+    pub driver_mass_kg: f64,
+    /// Lever l of the driving mass.
+    #[serde(default)]
+    pub lever_m: f64,
+}
+
+/// Driver waveform φ(t) (MODEL.md §5).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Waveform {
+    /// φ = φ_m sin(2πft).
+    Harmonic,
+    /// φ = φ_m arcsin(K sin 2πft) / arcsin K.
+    SmoothedTriangle,
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Drive {
+    pub frequency_hz: f64,
+    /// Half-stroke amplitude φ_m of the driver.
+    pub amplitude_deg: f64,
+    pub waveform: Waveform,
+    /// Smoothing K of the triangle waveform, in (0, 1).
+    #[serde(default = "default_triangle_k")]
+    pub triangle_k: f64,
+}
+
+fn default_triangle_k() -> f64 {
+    0.9
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Air {
+    /// Fluid density ρ_f (0 switches the aerodynamics off).
+    pub density_kg_m3: f64,
+}
+
+/// How the periodic steady state is found (MODEL.md §5).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Acceleration {
+    /// Plain cycle-after-cycle marching from rest.
+    None,
+    /// Anderson mixing of the cycle-start states (solves the periodic state).
+    Anderson,
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Numerics {
+    /// Aerodynamic blade-element strips N.
+    pub strips: usize,
+    /// Newmark steps per flapping cycle.
+    pub steps_per_cycle: usize,
+    /// Give up when no periodic state is found within this many cycles.
+    pub max_cycles: usize,
+    /// Periodicity tolerance on the scaled cycle-start state.
+    pub periodic_tol: f64,
+    /// Gauss–Legendre points along the span for the plate's mass and strain energy.
+    #[serde(default = "default_quadrature_points")]
+    pub quadrature_points: usize,
+    /// Periodic-state solver.
+    #[serde(default = "default_acceleration")]
+    pub acceleration: Acceleration,
+}
+
+fn default_quadrature_points() -> usize {
+    8
+}
+fn default_acceleration() -> Acceleration {
+    Acceleration::Anderson
+}
+
+impl Default for Numerics {
+    fn default() -> Self {
+        Numerics {
+            strips: 50,
+            steps_per_cycle: 400,
+            max_cycles: 200,
+            periodic_tol: 1e-7,
+            quadrature_points: default_quadrature_points(),
+            acceleration: default_acceleration(),
+        }
+    }
+}
+
+/// A parameter outside its allowed range.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+#[error("{field} = {value}: {allowed}")]
+pub struct ParamError {
+    /// Dotted field name, e.g. `wing.span_m`.
+    pub field: String,
+    /// The offending value as typed.
+    pub value: String,
+    /// The allowed range, in words.
+    pub allowed: String,
+}
+
+impl ParamError {
+    pub fn new(field: &str, value: impl ToString, allowed: &str) -> Self {
+        ParamError {
+            field: field.to_string(),
+            value: value.to_string(),
+            allowed: allowed.to_string(),
+        }
+    }
+}
+
+fn positive(field: &str, v: f64) -> Result<(), ParamError> {
+    if v.is_finite() && v > 0.0 {
+        Ok(())
+    } else {
+        Err(ParamError::new(field, v, "must be finite and > 0"))
+    }
+}
+
+fn non_negative(field: &str, v: f64) -> Result<(), ParamError> {
+    if v.is_finite() && v >= 0.0 {
+        Ok(())
+    } else {
+        Err(ParamError::new(field, v, "must be finite and >= 0"))
+    }
+}
+
+fn at_least(field: &str, v: usize, min: usize, max: usize) -> Result<(), ParamError> {
+    if (min..=max).contains(&v) {
+        Ok(())
+    } else {
+        Err(ParamError::new(
+            field,
+            v,
+            &format!("must be an integer in [{min}, {max}]"),
+        ))
+    }
+}
+
+impl Params {
+    /// Check every field against its allowed range.
+    pub fn validate(&self) -> Result<(), ParamError> {
+        let w = &self.wing;
+        positive("wing.span_m", w.span_m)?;
+        positive("wing.chord_m", w.chord_m)?;
+        positive("wing.thickness_m", w.thickness_m)?;
+        positive("wing.density_kg_m3", w.density_kg_m3)?;
+        positive("wing.youngs_modulus_pa", w.youngs_modulus_pa)?;
+        if !(w.poisson_ratio > -1.0 && w.poisson_ratio < 0.5) {
+            return Err(ParamError::new(
+                "wing.poisson_ratio",
+                w.poisson_ratio,
+                "must lie in (-1, 0.5)",
+            ));
+        }
+        non_negative("wing.root_offset_m", w.root_offset_m)?;
+        non_negative("hinge.k_alpha_nm_per_rad", self.hinge.k_alpha_nm_per_rad)?;
+        let t = &self.thorax;
+        non_negative("thorax.k_phi_nm_per_rad", t.k_phi_nm_per_rad)?;
+        if t.model == ThoraxModel::Compliant && t.k_phi_nm_per_rad <= 0.0 {
+            return Err(ParamError::new(
+                "thorax.k_phi_nm_per_rad",
+                t.k_phi_nm_per_rad,
+                "must be > 0 for the compliant thorax (use model = \"rigid\" for the stiff limit)",
+            ));
+        }
+        non_negative("thorax.driver_mass_kg", t.driver_mass_kg)?;
+        non_negative("thorax.lever_m", t.lever_m)?;
+        let d = &self.drive;
+        positive("drive.frequency_hz", d.frequency_hz)?;
+        if !(d.amplitude_deg > 0.0 && d.amplitude_deg <= 180.0) {
+            return Err(ParamError::new(
+                "drive.amplitude_deg",
+                d.amplitude_deg,
+                "must lie in (0, 180]",
+            ));
+        }
+        if d.waveform == Waveform::SmoothedTriangle && !(d.triangle_k > 0.0 && d.triangle_k < 1.0)
+        {
+            return Err(ParamError::new(
+                "drive.triangle_k",
+                d.triangle_k,
+                "must lie in (0, 1)",
+            ));
+        }
+        non_negative("air.density_kg_m3", self.air.density_kg_m3)?;
+        let n = &self.numerics;
+        at_least("numerics.strips", n.strips, 4, 100_000)?;
+        at_least("numerics.steps_per_cycle", n.steps_per_cycle, 20, 10_000_000)?;
+        at_least("numerics.max_cycles", n.max_cycles, 1, 1_000_000)?;
+        at_least("numerics.quadrature_points", n.quadrature_points, 2, 64)?;
+        if !(n.periodic_tol.is_finite() && n.periodic_tol > 0.0 && n.periodic_tol < 1.0) {
+            return Err(ParamError::new(
+                "numerics.periodic_tol",
+                n.periodic_tol,
+                "must lie in (0, 1)",
+            ));
+        }
+        Ok(())
+    }
+}
