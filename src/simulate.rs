@@ -3,7 +3,10 @@
 
 use serde::Serialize;
 
+use crate::integrate::newmark::StepError;
+use crate::integrate::periodic::{steady_state, PeriodicError, PeriodicSettings};
 use crate::params::{ParamError, Params};
+use crate::physics::model::Model;
 
 /// Half peak-to-peak amplitudes over the final cycle, in degrees.
 #[derive(Clone, Debug, PartialEq, Serialize)]
@@ -103,10 +106,95 @@ pub enum SimError {
 
 /// Simulate `params` to periodic steady state and return the cycle means.
 pub fn simulate(params: &Params) -> Result<SimResult, SimError> {
-    params.validate()?;
-    Err(SimError::NotPeriodic {
-        cycles: 0,
-        residual: f64::NAN,
-        tol: params.numerics.periodic_tol,
-    })
+    let model = Model::new(params)?;
+    simulate_model(&model, &settings(params))
+}
+
+/// The periodic-search settings of `params.numerics`.
+pub fn settings(params: &Params) -> PeriodicSettings {
+    let n = &params.numerics;
+    PeriodicSettings {
+        steps_per_cycle: n.steps_per_cycle,
+        max_cycles: n.max_cycles,
+        tol: n.periodic_tol,
+        acceleration: n.acceleration,
+    }
+}
+
+/// Simulate an already built model.
+pub fn simulate_model(model: &Model, set: &PeriodicSettings) -> Result<SimResult, SimError> {
+    let p = steady_state(model, set).map_err(|e| match e {
+        PeriodicError::Step { cycle, error } => match error.error {
+            StepError::NonFinite => SimError::NonFinite {
+                cycle,
+                step: error.step,
+            },
+            StepError::NoConvergence {
+                iterations,
+                correction,
+            } => SimError::NewtonFailed {
+                cycle,
+                step: error.step,
+                iterations,
+                residual: correction,
+            },
+        },
+        PeriodicError::NotPeriodic { cycles, residual } => SimError::NotPeriodic {
+            cycles,
+            residual,
+            tol: set.tol,
+        },
+    })?;
+    Ok(reduce(p.cycle.series, p.stats, model.drive.frequency))
+}
+
+fn mean(x: &[f64]) -> f64 {
+    x.iter().sum::<f64>() / x.len() as f64
+}
+
+fn half_range_deg(x: &[f64]) -> f64 {
+    let (lo, hi) = x
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), &v| (l.min(v), h.max(v)));
+    0.5 * (hi - lo).to_degrees()
+}
+
+/// Phase of the first harmonic of a periodic series.
+fn first_harmonic_phase(t: &[f64], x: &[f64], frequency: f64) -> f64 {
+    let w = 2.0 * std::f64::consts::PI * frequency;
+    let (re, im) = t.iter().zip(x).fold((0.0, 0.0), |(re, im), (&t, &x)| {
+        (re + x * (w * t).cos(), im - x * (w * t).sin())
+    });
+    im.atan2(re)
+}
+
+/// Cycle means and amplitudes of the final cycle (its samples cover one
+/// period uniformly, so plain means are the trapezoidal cycle averages).
+fn reduce(series: TimeSeries, stats: Stats, frequency: f64) -> SimResult {
+    let s = &series;
+    let mean_lift_n = mean(&s.lift_n);
+    let mean_power_w = mean(&s.power_w);
+    let positive: Vec<f64> = s.power_w.iter().map(|p| p.max(0.0)).collect();
+    let lag = (first_harmonic_phase(&s.t_s, &s.phi, frequency)
+        - first_harmonic_phase(&s.t_s, &s.phi_w, frequency))
+    .to_degrees();
+    let lag = (lag + 180.0).rem_euclid(360.0) - 180.0;
+    SimResult {
+        mean_lift_n,
+        mean_power_w,
+        mean_positive_power_w: mean(&positive),
+        mean_aero_dissipation_w: mean(&s.power_aero_w),
+        lift_per_power_n_per_w: mean_lift_n / mean_power_w,
+        converged: true,
+        cycles: stats.cycles,
+        amplitude_deg: Amplitudes {
+            phi_w: half_range_deg(&s.phi_w),
+            alpha: half_range_deg(&s.alpha),
+            tip_twist: half_range_deg(&s.tip_twist),
+            tip_bending: half_range_deg(&s.tip_bending),
+        },
+        phase_lag_deg: lag,
+        stats,
+        final_cycle: series,
+    }
 }

@@ -1,0 +1,277 @@
+//! Kinematics of the clarified position field (MODEL.md §2):
+//!
+//! r(x0, y0; w) = R_φ(φ_w) R_α(α) ( r0 e_x + B(ζ(x0)) T(η(x0)) [(1 + u/R) x0, y0, 0]ᵀ ).
+//!
+//! r is affine in y0: r = R (p0 + y0 p1), with p0 the leading-edge point and
+//! p1 = ∂r/∂y0 the unit chord vector pointing from the trailing edge to the
+//! leading edge, both in the wing's pitched ("body") frame R = R_φ R_α.
+//! Every vector here is in that body frame: the quantities the model needs
+//! (JᵀJ, Jᵀa, normal velocities, lift = F e_n·e_Y) are frame-invariant dot
+//! products, so R itself is never formed. With ω = φ̇_w a + α̇ e_x the body
+//! angular velocity (a = R_αᵀ e_Y, which is also the lift direction), the
+//! Jacobian columns are a×p, e_x×p and the shape derivatives of p, and the
+//! body-frame acceleration is J ẅ + κ with
+//! κ = (φ̇_w ȧ)×p + ω×(ω×p) + 2ω×ṗ + p̈|_(ẅ=0).
+//!
+//! [`position`] is the same field written once, generic over dual numbers,
+//! in the inertial frame: the tests differentiate it to check this module.
+
+use num_dual::DualNum;
+
+use super::geometry::{Shape, Station};
+use super::{dof, DofVec, Vec3, NDOF};
+
+/// Wing-frame quantities shared by all stations at one instant.
+#[derive(Clone, Copy, Debug)]
+pub struct Frame {
+    /// Flapping axis in the body frame, a = R_αᵀ e_Y = [0, cos α, −sin α]
+    /// (also the lift direction).
+    pub a: Vec3,
+    /// Body angular velocity ω = φ̇_w a + α̇ e_x.
+    pub omega: Vec3,
+    /// Velocity part of the angular acceleration, φ̇_w ȧ.
+    pub omega_dot_vel: Vec3,
+}
+
+impl Frame {
+    pub fn new(w: &DofVec, wd: &DofVec) -> Frame {
+        let (sa, ca) = w[dof::ALPHA].sin_cos();
+        let a = Vec3::new(0.0, ca, -sa);
+        let phid = wd[dof::PHI_W];
+        let ad = wd[dof::ALPHA];
+        Frame {
+            a,
+            omega: phid * a + ad * Vec3::x(),
+            omega_dot_vel: phid * ad * Vec3::new(0.0, -sa, -ca),
+        }
+    }
+}
+
+/// Kinematics of one spanwise station (body frame).
+#[derive(Clone, Copy, Debug)]
+pub struct Kin {
+    /// Leading-edge point p0 and chord vector p1 = ∂r/∂y0 (TE → LE, unit).
+    pub p0: Vec3,
+    pub p1: Vec3,
+    /// Plate normal e_n = B T e_z.
+    pub n: Vec3,
+    /// Jacobian columns ∂p0/∂w_i and ∂p1/∂w_i.
+    pub j0: [Vec3; NDOF],
+    pub j1: [Vec3; NDOF],
+    /// Velocities J0 ẇ and J1 ẇ.
+    pub v0: Vec3,
+    pub v1: Vec3,
+    /// Velocity-dependent accelerations κ0, κ1.
+    pub k0: Vec3,
+    pub k1: Vec3,
+}
+
+/// Geometry the kinematics needs.
+#[derive(Clone, Copy, Debug)]
+pub struct Geom {
+    pub span: f64,
+    pub root_offset: f64,
+}
+
+/// Station kinematics at state (w, ẇ).
+pub fn kin(g: &Geom, st: &Station, w: &DofVec, wd: &DofVec, fr: &Frame) -> Kin {
+    let Shape { n: nn, .. } = st.shape;
+    let x0 = st.x0;
+    let eta = nn[0] * w[dof::ETA1] + nn[1] * w[dof::ETA2];
+    let zeta = nn[0] * w[dof::ZETA1] + nn[1] * w[dof::ZETA2];
+    let s = 1.0 + w[dof::U] / g.span;
+    let etad = nn[0] * wd[dof::ETA1] + nn[1] * wd[dof::ETA2];
+    let zetad = nn[0] * wd[dof::ZETA1] + nn[1] * wd[dof::ZETA2];
+    let sd = wd[dof::U] / g.span;
+    let (se, ce) = eta.sin_cos();
+    let (sz, cz) = zeta.sin_cos();
+
+    let p0 = Vec3::new(g.root_offset + s * x0 * cz, 0.0, s * x0 * sz);
+    let p1 = Vec3::new(-sz * se, ce, cz * se);
+    let n = Vec3::new(-sz * ce, -se, cz * ce);
+    // Shape derivatives of p0, p1.
+    let p0_s = Vec3::new(x0 * cz, 0.0, x0 * sz);
+    let p0_z = Vec3::new(-s * x0 * sz, 0.0, s * x0 * cz);
+    let p1_e = n;
+    let p1_z = Vec3::new(-cz * se, 0.0, -sz * se);
+    // Second shape derivatives (velocity-squared terms of p̈).
+    let p0_zz = Vec3::new(-s * x0 * cz, 0.0, -s * x0 * sz);
+    let p0_zs = Vec3::new(-x0 * sz, 0.0, x0 * cz);
+    let p1_ee = -p1;
+    let p1_ez = Vec3::new(-cz * ce, 0.0, -sz * ce);
+    let p1_zz = Vec3::new(sz * se, 0.0, -cz * se);
+
+    let z = Vec3::zeros();
+    let ex = Vec3::x();
+    let j0 = [
+        fr.a.cross(&p0),
+        ex.cross(&p0),
+        z,
+        z,
+        p0_s / g.span,
+        nn[0] * p0_z,
+        nn[1] * p0_z,
+    ];
+    let j1 = [
+        fr.a.cross(&p1),
+        ex.cross(&p1),
+        nn[0] * p1_e,
+        nn[1] * p1_e,
+        z,
+        nn[0] * p1_z,
+        nn[1] * p1_z,
+    ];
+    let p0d = p0_z * zetad + p0_s * sd;
+    let p1d = p1_e * etad + p1_z * zetad;
+    let p0dd = p0_zz * (zetad * zetad) + p0_zs * (2.0 * zetad * sd);
+    let p1dd = p1_ee * (etad * etad) + p1_ez * (2.0 * etad * zetad) + p1_zz * (zetad * zetad);
+    let om = fr.omega;
+    let kappa = |p: &Vec3, pd: &Vec3, pdd: &Vec3| {
+        fr.omega_dot_vel.cross(p) + om.cross(&om.cross(p)) + 2.0 * om.cross(pd) + pdd
+    };
+    Kin {
+        p0,
+        p1,
+        n,
+        j0,
+        j1,
+        v0: om.cross(&p0) + p0d,
+        v1: om.cross(&p1) + p1d,
+        k0: kappa(&p0, &p0d, &p0dd),
+        k1: kappa(&p1, &p1d, &p1dd),
+    }
+}
+
+impl Kin {
+    /// J0ᵀ x and J1ᵀ x for a body-frame vector x.
+    pub fn project(&self, x: &Vec3) -> (DofVec, DofVec) {
+        (
+            DofVec::from_fn(|i, _| self.j0[i].dot(x)),
+            DofVec::from_fn(|i, _| self.j1[i].dot(x)),
+        )
+    }
+
+    /// Body-frame accelerations (J0 ẅ + κ0, J1 ẅ + κ1).
+    pub fn accel(&self, wdd: &DofVec) -> (Vec3, Vec3) {
+        let mut a0 = self.k0;
+        let mut a1 = self.k1;
+        for i in 0..NDOF {
+            a0 += self.j0[i] * wdd[i];
+            a1 += self.j1[i] * wdd[i];
+        }
+        (a0, a1)
+    }
+}
+
+/// The position field r(x0, y0; w) in the inertial frame, written once for
+/// any scalar type (f64 or dual numbers). Reference for [`kin`].
+pub fn position<D: DualNum<Primitive = f64>>(g: &Geom, x0: f64, y0: f64, w: &[D; NDOF]) -> [D; 3] {
+    let sh = Shape::at(x0, g.span);
+    let eta = w[dof::ETA1].clone() * sh.n[0] + w[dof::ETA2].clone() * sh.n[1];
+    let zeta = w[dof::ZETA1].clone() * sh.n[0] + w[dof::ZETA2].clone() * sh.n[1];
+    let s = w[dof::U].clone() / g.span + 1.0;
+    // T(η) = R_x(η) applied to [s x0, y0, 0].
+    let (se, ce) = eta.sin_cos();
+    let t = [s * x0, ce * y0, se * y0];
+    // B(ζ): x' = cos ζ x − sin ζ z, z' = sin ζ x + cos ζ z.
+    let (sz, cz) = zeta.sin_cos();
+    let b = [
+        cz.clone() * t[0].clone() - sz.clone() * t[2].clone() + g.root_offset,
+        t[1].clone(),
+        sz * t[0].clone() + cz * t[2].clone(),
+    ];
+    // R_α: y' = cos α y − sin α z, z' = sin α y + cos α z.
+    let (sa, ca) = w[dof::ALPHA].sin_cos();
+    let ra = [
+        b[0].clone(),
+        ca.clone() * b[1].clone() - sa.clone() * b[2].clone(),
+        sa * b[1].clone() + ca * b[2].clone(),
+    ];
+    // R_φ: x' = cos φ x + sin φ z, z' = −sin φ x + cos φ z.
+    let (sp, cp) = w[dof::PHI_W].sin_cos();
+    [
+        cp.clone() * ra[0].clone() + sp.clone() * ra[2].clone(),
+        ra[1].clone(),
+        cp * ra[2].clone() - sp * ra[0].clone(),
+    ]
+}
+
+/// The rotation R = R_φ(φ_w) R_α(α) (body → inertial).
+pub fn rotation(w: &DofVec) -> nalgebra::Matrix3<f64> {
+    let (sp, cp) = w[dof::PHI_W].sin_cos();
+    let (sa, ca) = w[dof::ALPHA].sin_cos();
+    let rp = nalgebra::Matrix3::new(cp, 0.0, sp, 0.0, 1.0, 0.0, -sp, 0.0, cp);
+    let ra = nalgebra::Matrix3::new(1.0, 0.0, 0.0, 0.0, ca, -sa, 0.0, sa, ca);
+    rp * ra
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::physics::geometry::Shape;
+    use nalgebra::SVector;
+    use num_dual::{gradient, Dual2_64};
+
+    fn sample() -> (Geom, DofVec, DofVec, DofVec) {
+        let g = Geom {
+            span: 0.05,
+            root_offset: 0.004,
+        };
+        let w = DofVec::from_column_slice(&[0.7, -0.4, 0.2, 0.35, -0.001, 0.1, -0.15]);
+        let wd = DofVec::from_column_slice(&[30.0, -80.0, 40.0, 55.0, 0.2, -25.0, 60.0]);
+        let wdd = DofVec::from_column_slice(&[-9e3, 4e3, 2e3, -6e3, 30.0, 8e3, -1e4]);
+        (g, w, wd, wdd)
+    }
+
+    /// Jacobian columns and κ agree with automatic differentiation of the
+    /// generic position field (inertial frame), at LE and at a chord point.
+    #[test]
+    fn kinematics_match_autodiff_of_position() {
+        let (g, w, wd, wdd) = sample();
+        let x0 = 0.031;
+        let st = Station {
+            x0,
+            weight: 1.0,
+            shape: Shape::at(x0, g.span),
+        };
+        let fr = Frame::new(&w, &wd);
+        let k = kin(&g, &st, &w, &wd, &fr);
+        let r = rotation(&w);
+        for (y0, j, kap) in [(0.0, &k.j0, k.k0), (-0.013, &k.j1, k.k1)] {
+            let col = |i: usize| {
+                if y0 == 0.0 {
+                    j[i]
+                } else {
+                    k.j0[i] + y0 * j[i]
+                }
+            };
+            let kappa = if y0 == 0.0 { kap } else { k.k0 + y0 * kap };
+            for c in 0..3 {
+                let (_, grad) = gradient(
+                    |x: SVector<_, NDOF>| {
+                        let arr: [_; NDOF] = std::array::from_fn(|i| x[i].clone());
+                        position(&g, x0, y0, &arr)[c].clone()
+                    },
+                    &SVector::<f64, NDOF>::from(w),
+                );
+                for i in 0..NDOF {
+                    let body = (r * col(i))[c];
+                    assert!((body - grad[i]).abs() < 1e-12, "J[{c},{i}] {body} vs {}", grad[i]);
+                }
+                // d²/dε² r(w + ε ẇ) = ẇᵀ∇²r ẇ = R κ.
+                let arr: [Dual2_64; NDOF] =
+                    std::array::from_fn(|i| Dual2_64::new(w[i], wd[i], 0.0));
+                let p = position(&g, x0, y0, &arr)[c];
+                let rk = (r * kappa)[c];
+                assert!((p.v2 - rk).abs() < 1e-9 * (1.0 + rk.abs()), "κ[{c}] {} vs {rk}", p.v2);
+                // Velocity J ẇ.
+                let v = if y0 == 0.0 { k.v0 } else { k.v0 + y0 * k.v1 };
+                assert!(((r * v)[c] - p.v1).abs() < 1e-11);
+            }
+        }
+        // Acceleration assembly and orthonormality of the strip frame.
+        let (a0, _) = k.accel(&wdd);
+        assert!((a0 - (k.k0 + (0..NDOF).map(|i| k.j0[i] * wdd[i]).sum::<Vec3>())).norm() < 1e-9);
+        assert!((k.p1.norm() - 1.0).abs() < 1e-14 && k.n.dot(&k.p1).abs() < 1e-14);
+    }
+}

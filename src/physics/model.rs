@@ -1,0 +1,280 @@
+//! The assembled equations of motion (MODEL.md §5):
+//!
+//! f(w, ẇ, ẅ; t) = Q_inertia + ∂V/∂w − Q_aero = 0,
+//!
+//! with Q_inertia = ∬ ρh Jᵀ r̈ dA (= M ẅ + velocity term), V the plate strain
+//! energy plus the root springs ½k_α α² + ½k_φ(φ_w − φ)², and Q_aero the
+//! blade-element forces of §4 projected with Jᵀe_n at their centres of
+//! pressure (added mass included, so f is affine in ẅ).
+//!
+//! Thorax models: compliant, all seven wing coordinates are unknown and the
+//! driver torque is Q_φ = k_φ(φ − φ_w) + m_r l² φ̈; rigid, φ_w ≡ φ(t) is
+//! prescribed, the φ_w row is not solved, and Q_φ = f_φw + m_r l² φ̈ is the
+//! torque the driver must supply.
+
+use super::aero::{term, Aero, StripMotion};
+use super::drive::Drive;
+use super::geometry::{gauss, strips, Station};
+use super::kinematics::{kin, Frame, Geom, Kin};
+use super::structure::{MassMoments, Plate};
+use super::{dof, DofMat, DofVec};
+use crate::params::{ParamError, Params, ThoraxModel};
+
+/// A flexible flapping wing, ready to evaluate.
+#[derive(Clone, Debug)]
+pub struct Model {
+    pub geom: Geom,
+    pub plate: Plate,
+    pub mass: MassMoments,
+    pub aero: Aero,
+    pub drive: Drive,
+    pub thorax: ThoraxModel,
+    pub k_alpha: f64,
+    pub k_phi: f64,
+    /// Driving inertia m_r l².
+    pub driver_inertia: f64,
+    /// Aerodynamic strips (midpoints, width Δx).
+    pub strips: Vec<Station>,
+    /// Gauss stations for the plate integrals.
+    pub gauss: Vec<Station>,
+}
+
+/// Driver angle and its rates at one instant.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Driver {
+    pub phi: f64,
+    pub phid: f64,
+    pub phidd: f64,
+}
+
+/// Everything one evaluation of the equations yields.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct Forces {
+    /// f(w, ẇ, ẅ); in the rigid model row φ_w holds Q_φ − m_r l² φ̈.
+    pub residual: DofVec,
+    pub inertial: DofVec,
+    /// ∂V/∂w.
+    pub elastic: DofVec,
+    /// Q_aero.
+    pub aero: DofVec,
+    /// Lift parts: translational, rotational, coupling, added mass (N).
+    pub lift: [f64; 4],
+}
+
+/// Power flows at one instant (W): driver = inertial + elastic + aero.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Power {
+    pub driver: f64,
+    /// d(kinetic energy)/dt.
+    pub inertial: f64,
+    /// d(elastic energy)/dt.
+    pub elastic: f64,
+    /// Power delivered to the air, −Q_aero·ẇ.
+    pub aero: f64,
+}
+
+impl Model {
+    /// Build the model of validated parameters.
+    pub fn new(p: &Params) -> Result<Model, ParamError> {
+        p.validate()?;
+        let w = &p.wing;
+        Ok(Model {
+            geom: Geom {
+                span: w.span_m,
+                root_offset: w.root_offset_m,
+            },
+            plate: Plate {
+                span: w.span_m,
+                chord: w.chord_m,
+                thickness: w.thickness_m,
+                youngs: w.youngs_modulus_pa,
+                poisson: w.poisson_ratio,
+            },
+            mass: MassMoments::new(w.density_kg_m3 * w.thickness_m, w.chord_m),
+            aero: Aero::new(p.air.density_kg_m3, w.chord_m, w.span_m / w.chord_m),
+            drive: Drive {
+                amplitude: p.drive.amplitude_deg.to_radians(),
+                frequency: p.drive.frequency_hz,
+                waveform: p.drive.waveform,
+                k: p.drive.triangle_k,
+            },
+            thorax: p.thorax.model,
+            k_alpha: p.hinge.k_alpha_nm_per_rad,
+            k_phi: p.thorax.k_phi_nm_per_rad,
+            driver_inertia: p.thorax.driver_mass_kg * p.thorax.lever_m.powi(2),
+            strips: strips(w.span_m, p.numerics.strips),
+            gauss: gauss(w.span_m, p.numerics.quadrature_points),
+        })
+    }
+
+    /// Hold the driver still at φ = 0 (free-vibration studies).
+    pub fn hold_driver(mut self) -> Self {
+        self.drive.amplitude = 0.0;
+        self
+    }
+
+    pub fn is_rigid(&self) -> bool {
+        self.thorax == ThoraxModel::Rigid
+    }
+
+    pub fn driver(&self, t: f64) -> Driver {
+        let (phi, phid, phidd) = self.drive.state(t);
+        Driver { phi, phid, phidd }
+    }
+
+    /// Impose the rigid thorax's φ_w ≡ φ on a state (no-op when compliant).
+    pub fn prescribe(&self, d: &Driver, w: &mut DofVec, wd: &mut DofVec, wdd: &mut DofVec) {
+        if self.is_rigid() {
+            w[dof::PHI_W] = d.phi;
+            wd[dof::PHI_W] = d.phid;
+            wdd[dof::PHI_W] = d.phidd;
+        }
+    }
+
+    fn kin_at(&self, st: &Station, w: &DofVec, wd: &DofVec, fr: &Frame) -> Kin {
+        kin(&self.geom, st, w, wd, fr)
+    }
+
+    /// ∂V/∂w: plate strain energy and root springs.
+    fn elastic_force(&self, d: &Driver, w: &DofVec) -> DofVec {
+        let mut g = self.plate.gradient(&self.gauss, w);
+        g[dof::ALPHA] += self.k_alpha * w[dof::ALPHA];
+        if !self.is_rigid() {
+            g[dof::PHI_W] += self.k_phi * (w[dof::PHI_W] - d.phi);
+        }
+        g
+    }
+
+    /// Strip motion and the strip's projections J0ᵀe_n, J1ᵀe_n.
+    fn strip_motion(k: &Kin, wdd: &DofVec) -> (StripMotion, DofVec, DofVec) {
+        let (a0, a1) = k.accel(wdd);
+        let (j0n, j1n) = k.project(&k.n);
+        let m = StripMotion {
+            v: k.n.dot(&k.v0),
+            u: -k.p1.dot(&k.v0),
+            omega: -k.n.dot(&k.v1),
+            a: k.n.dot(&a0),
+            omega_dot: -k.n.dot(&a1),
+        };
+        (m, j0n, j1n)
+    }
+
+    /// Evaluate the equations of motion at (w, ẇ, ẅ) with driver state `d`.
+    pub fn forces(&self, d: &Driver, w: &DofVec, wd: &DofVec, wdd: &DofVec) -> Forces {
+        let fr = Frame::new(w, wd);
+        let mut inertial = DofVec::zeros();
+        for st in &self.gauss {
+            let k = self.kin_at(st, w, wd, &fr);
+            let (a0, a1) = k.accel(wdd);
+            inertial += self.mass.force(&k, &a0, &a1) * st.weight;
+        }
+        let mut aero = DofVec::zeros();
+        let mut lift = [0.0; 4];
+        if self.aero.rho > 0.0 {
+            for st in &self.strips {
+                let k = self.kin_at(st, w, wd, &fr);
+                let (m, j0n, j1n) = Self::strip_motion(&k, wdd);
+                let up = k.n.dot(&fr.a) * st.weight;
+                for (i, t) in self.aero.forces(&m).iter().enumerate() {
+                    aero += (j0n - j1n * t.xi) * (t.force * st.weight);
+                    lift[LIFT_PART[i]] += t.force * up;
+                }
+            }
+        }
+        let elastic = self.elastic_force(d, w);
+        Forces {
+            residual: inertial + elastic - aero,
+            inertial,
+            elastic,
+            aero,
+            lift,
+        }
+    }
+
+    /// Newton iteration matrix for the unknown ẅ when w = w_p + c_q ẅ and
+    /// ẇ = ẇ_p + c_v ẅ (Newmark: c_q = βΔt², c_v = γΔt):
+    /// S = M + M_am + c_q (∂²U/∂w² + spring stiffness). Velocity and
+    /// geometric terms of inertia and aerodynamics are left out (they are
+    /// O(Ω Δt) smaller); Newton then converges linearly to the exact residual.
+    /// With c_q = 0 it is exactly ∂f/∂ẅ.
+    pub fn iteration_matrix(&self, w: &DofVec, wd: &DofVec, c_q: f64) -> DofMat {
+        let fr = Frame::new(w, wd);
+        let mut s = DofMat::zeros();
+        for st in &self.gauss {
+            s += self.mass.matrix(&self.kin_at(st, w, wd, &fr)) * st.weight;
+        }
+        if self.aero.rho > 0.0 {
+            let (rho, c) = (self.aero.rho, self.aero.chord);
+            let (mt, mr) = (0.25 * std::f64::consts::PI * rho * c * c, 0.125 * std::f64::consts::PI * rho * c.powi(3));
+            for st in &self.strips {
+                let k = self.kin_at(st, w, wd, &fr);
+                let (j0n, j1n) = k.project(&k.n);
+                s += ((j0n - j1n * (0.5 * c)) * j0n.transpose() * mt
+                    - (j0n - j1n * (9.0 / 16.0 * c)) * j1n.transpose() * mr)
+                    * st.weight;
+            }
+        }
+        if c_q > 0.0 {
+            let mut k = self.plate.hessian(&self.gauss, w);
+            k[(dof::ALPHA, dof::ALPHA)] += self.k_alpha;
+            if !self.is_rigid() {
+                k[(dof::PHI_W, dof::PHI_W)] += self.k_phi;
+            }
+            s += k * c_q;
+        }
+        s
+    }
+
+    /// Driver torque Q_φ.
+    pub fn driver_torque(&self, d: &Driver, w: &DofVec, f: &Forces) -> f64 {
+        let spring_or_wing = if self.is_rigid() {
+            f.residual[dof::PHI_W]
+        } else {
+            self.k_phi * (d.phi - w[dof::PHI_W])
+        };
+        spring_or_wing + self.driver_inertia * d.phidd
+    }
+
+    /// Power flows: P = Q_φ φ̇ = dT/dt + dV/dt + (−Q_aero·ẇ).
+    pub fn power(&self, d: &Driver, w: &DofVec, wd: &DofVec, f: &Forces) -> Power {
+        let spring_driver_side = if self.is_rigid() {
+            0.0
+        } else {
+            self.k_phi * (d.phi - w[dof::PHI_W]) * d.phid
+        };
+        Power {
+            driver: self.driver_torque(d, w, f) * d.phid,
+            inertial: wd.dot(&f.inertial) + self.driver_inertia * d.phidd * d.phid,
+            elastic: wd.dot(&f.elastic) + spring_driver_side,
+            aero: -wd.dot(&f.aero),
+        }
+    }
+
+    /// (kinetic, potential) energy.
+    pub fn energy(&self, d: &Driver, w: &DofVec, wd: &DofVec) -> (f64, f64) {
+        let fr = Frame::new(w, wd);
+        let kinetic: f64 = self
+            .gauss
+            .iter()
+            .map(|st| self.mass.kinetic(&self.kin_at(st, w, wd, &fr)) * st.weight)
+            .sum::<f64>()
+            + 0.5 * self.driver_inertia * d.phid * d.phid;
+        let mut potential = self.plate.energy_at(&self.gauss, w) + 0.5 * self.k_alpha * w[dof::ALPHA].powi(2);
+        if !self.is_rigid() {
+            potential += 0.5 * self.k_phi * (w[dof::PHI_W] - d.phi).powi(2);
+        }
+        (kinetic, potential)
+    }
+}
+
+/// Which lift part each aerodynamic term adds to.
+const LIFT_PART: [usize; 6] = {
+    let mut p = [0; 6];
+    p[term::TRANSLATIONAL] = 0;
+    p[term::ROTATIONAL] = 1;
+    p[term::COUPLING_CIRC] = 2;
+    p[term::COUPLING_NONCIRC] = 2;
+    p[term::ADDED_MASS_TRANS] = 3;
+    p[term::ADDED_MASS_ROT] = 3;
+    p
+};
