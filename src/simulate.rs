@@ -101,7 +101,11 @@ pub enum SimError {
         residual: f64,
     },
     #[error("no periodic state within {cycles} cycles (cycle-start mismatch {residual:.3e}, tolerance {tol:.1e})")]
-    NotPeriodic { cycles: usize, residual: f64, tol: f64 },
+    NotPeriodic {
+        cycles: usize,
+        residual: f64,
+        tol: f64,
+    },
 }
 
 /// Simulate `params` to periodic steady state and return the cycle means.
@@ -155,7 +159,9 @@ fn mean(x: &[f64]) -> f64 {
 fn half_range_deg(x: &[f64]) -> f64 {
     let (lo, hi) = x
         .iter()
-        .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), &v| (l.min(v), h.max(v)));
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), &v| {
+            (l.min(v), h.max(v))
+        });
     0.5 * (hi - lo).to_degrees()
 }
 

@@ -15,7 +15,9 @@ pub fn hawkmoth() -> Params {
             poisson_ratio: 0.3,
             root_offset_m: 0.0,
         },
-        hinge: Hinge { k_alpha_nm_per_rad: 5e-4 },
+        hinge: Hinge {
+            k_alpha_nm_per_rad: 5e-4,
+        },
         thorax: Thorax {
             model: ThoraxModel::Compliant,
             k_phi_nm_per_rad: 3e-2,
@@ -28,7 +30,9 @@ pub fn hawkmoth() -> Params {
             waveform: Waveform::Harmonic,
             triangle_k: 0.9,
         },
-        air: Air { density_kg_m3: 1.225 },
+        air: Air {
+            density_kg_m3: 1.225,
+        },
         numerics: Numerics::default(),
     }
 }

@@ -58,7 +58,10 @@ impl Anderson {
         }
         let dfm = DMatrix::from_columns(&self.df);
         let dgm = DMatrix::from_columns(&self.dg);
-        match dfm.svd(true, true).solve(&f, 1e-12 * norm.max(f64::MIN_POSITIVE)) {
+        match dfm
+            .svd(true, true)
+            .solve(&f, 1e-12 * norm.max(f64::MIN_POSITIVE))
+        {
             Ok(gamma) if gamma.iter().all(|v| v.is_finite()) => g - dgm * gamma,
             _ => g.clone(),
         }
@@ -78,7 +81,24 @@ mod tests {
         let a = DMatrix::from_row_slice(
             4,
             4,
-            &[th.cos(), -th.sin(), 0.0, 0.0, th.sin(), th.cos(), 0.0, 0.0, 0.0, 0.0, 0.9, 0.05, 0.0, 0.0, 0.0, -0.7],
+            &[
+                th.cos(),
+                -th.sin(),
+                0.0,
+                0.0,
+                th.sin(),
+                th.cos(),
+                0.0,
+                0.0,
+                0.0,
+                0.0,
+                0.9,
+                0.05,
+                0.0,
+                0.0,
+                0.0,
+                -0.7,
+            ],
         );
         let b = DVector::from_row_slice(&[1.0, -2.0, 0.5, 3.0]);
         let exact = (DMatrix::identity(4, 4) - &a).lu().solve(&b).unwrap();

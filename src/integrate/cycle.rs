@@ -69,9 +69,19 @@ impl TimeSeries {
 
 /// Run one cycle of `steps` steps from (w0, ẇ0) at t = 0. The series holds
 /// the states at t = Δt, 2Δt, …, T (one period, each instant once).
-pub fn run(model: &Model, nm: &Newmark, steps: usize, w0: &DofVec, wd0: &DofVec, stats: &mut Stats) -> Result<Cycle, CycleError> {
+pub fn run(
+    model: &Model,
+    nm: &Newmark,
+    steps: usize,
+    w0: &DofVec,
+    wd0: &DofVec,
+    stats: &mut Stats,
+) -> Result<Cycle, CycleError> {
     let err = |step| move |error| CycleError { step, error };
-    let mut s = nm.initial(model, 0.0, w0, wd0, stats).map_err(err(0))?.state;
+    let mut s = nm
+        .initial(model, 0.0, w0, wd0, stats)
+        .map_err(err(0))?
+        .state;
     let mut series = TimeSeries::with_capacity(steps);
     let mut jac = None;
     for k in 1..=steps {

@@ -3,8 +3,10 @@
 //!
 //! w₊ = w + Δt ẇ + Δt² [(½ − β) ẅ + β ẅ₊],  ẇ₊ = ẇ + Δt [(1 − γ) ẅ + γ ẅ₊],
 //!
-//! solved for ẅ₊ by Newton–Raphson with the iteration matrix of
-//! [`Model::iteration_matrix`] (built once per step, LU-factorised once).
+//! solved for ẅ₊ by Newton–Raphson. The step Jacobian ∂f/∂ẅ₊ (including
+//! ∂f/∂w·βΔt² and ∂f/∂ẇ·γΔt) is formed by forward differences of the
+//! residual, LU-factorised, and reused over steps while Newton still
+//! contracts quickly (a chord method with refresh).
 
 use crate::physics::model::{Driver, Forces, Model};
 use crate::physics::{dof, DofMat, DofVec, NDOF};
@@ -71,16 +73,36 @@ impl Newmark {
 
     fn scaled_norm(&self, x: &DofVec) -> f64 {
         (0..x.len())
-            .map(|i| if i == dof::U { x[i] / self.u_scale } else { x[i] }.abs())
-            .fold(0.0, f64::max)
+            .map(|i| {
+                if i == dof::U {
+                    x[i] / self.u_scale
+                } else {
+                    x[i]
+                }
+                .abs()
+            })
+            // NaN-propagating max (f64::max would drop a NaN).
+            .fold(0.0, |m: f64, v| if v > m || v.is_nan() { v } else { m })
     }
 
     /// Finite-difference Jacobian of the step residual with respect to ẅ
     /// (w and ẇ follow ẅ through c_q, c_v), LU-factorised.
-    fn jacobian(&self, model: &Model, d: &Driver, at: &dyn Fn(&DofVec) -> (DofVec, DofVec, DofVec), a: &DofVec, f0: &DofVec, stats: &mut Stats) -> Lu {
+    fn jacobian(
+        &self,
+        model: &Model,
+        d: &Driver,
+        at: &dyn Fn(&DofVec) -> (DofVec, DofVec, DofVec),
+        a: &DofVec,
+        f0: &DofVec,
+        stats: &mut Stats,
+    ) -> Lu {
         let mut s = DofMat::zeros();
         for i in 0..NDOF {
-            let scale = if i == dof::U { self.u_scale * 1e-3 } else { 1.0 };
+            let scale = if i == dof::U {
+                self.u_scale * 1e-3
+            } else {
+                1.0
+            };
             let h = 1e-7 * a[i].abs().max(self.accel_scale * scale);
             let mut ai = *a;
             ai[i] += h;
@@ -161,24 +183,58 @@ impl Newmark {
     }
 
     /// The consistent acceleration at a given (t, w, ẇ): f is affine in ẅ.
-    pub fn initial(&self, model: &Model, t: f64, w: &DofVec, wd: &DofVec, stats: &mut Stats) -> Result<Step, StepError> {
+    pub fn initial(
+        &self,
+        model: &Model,
+        t: f64,
+        w: &DofVec,
+        wd: &DofVec,
+        stats: &mut Stats,
+    ) -> Result<Step, StepError> {
         let d = model.driver(t);
-        let (w1, wd1, wdd, forces) = self.solve(model, &d, (w, wd), (0.0, 0.0), &DofVec::zeros(), &mut None, stats)?;
+        let (w1, wd1, wdd, forces) = self.solve(
+            model,
+            &d,
+            (w, wd),
+            (0.0, 0.0),
+            &DofVec::zeros(),
+            &mut None,
+            stats,
+        )?;
         Ok(Step {
-            state: State { t, w: w1, wd: wd1, wdd },
+            state: State {
+                t,
+                w: w1,
+                wd: wd1,
+                wdd,
+            },
             driver: d,
             forces,
         })
     }
 
     /// One step from `s`.
-    pub fn step(&self, model: &Model, s: &State, jac: &mut Option<Lu>, stats: &mut Stats) -> Result<Step, StepError> {
+    pub fn step(
+        &self,
+        model: &Model,
+        s: &State,
+        jac: &mut Option<Lu>,
+        stats: &mut Stats,
+    ) -> Result<Step, StepError> {
         let (dt, b, g) = (self.dt, self.beta, self.gamma);
         let t = s.t + dt;
         let d = model.driver(t);
         let wp = s.w + s.wd * dt + s.wdd * (dt * dt * (0.5 - b));
         let vp = s.wd + s.wdd * (dt * (1.0 - g));
-        let (w, wd, wdd, forces) = self.solve(model, &d, (&wp, &vp), (b * dt * dt, g * dt), &s.wdd, jac, stats)?;
+        let (w, wd, wdd, forces) = self.solve(
+            model,
+            &d,
+            (&wp, &vp),
+            (b * dt * dt, g * dt),
+            &s.wdd,
+            jac,
+            stats,
+        )?;
         stats.steps += 1;
         Ok(Step {
             state: State { t, w, wd, wdd },

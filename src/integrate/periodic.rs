@@ -52,7 +52,11 @@ struct Scale {
 impl Scale {
     fn pack(&self, w: &DofVec, wd: &DofVec) -> DVector<f64> {
         DVector::from_fn(2 * NDOF, |i, _| {
-            let (v, j) = if i < NDOF { (w[i], i) } else { (wd[i - NDOF] / self.rate, i - NDOF) };
+            let (v, j) = if i < NDOF {
+                (w[i], i)
+            } else {
+                (wd[i - NDOF] / self.rate, i - NDOF)
+            };
             if j == dof::U {
                 v / self.span
             } else {

@@ -42,7 +42,12 @@ mod tests {
 
     #[test]
     fn harmonic_derivatives_are_exact() {
-        let d = Drive { amplitude: 1.0, frequency: 25.0, waveform: Waveform::Harmonic, k: 0.9 };
+        let d = Drive {
+            amplitude: 1.0,
+            frequency: 25.0,
+            waveform: Waveform::Harmonic,
+            k: 0.9,
+        };
         let w = 2.0 * std::f64::consts::PI * 25.0;
         let t = 0.0123;
         let (p, pd, pdd) = d.state(t);
@@ -54,7 +59,12 @@ mod tests {
     /// The smoothed triangle peaks at ±φ_m and tends to a triangle as K → 1.
     #[test]
     fn triangle_reaches_amplitude() {
-        let d = Drive { amplitude: 1.6, frequency: 40.5, waveform: Waveform::SmoothedTriangle, k: 0.9 };
+        let d = Drive {
+            amplitude: 1.6,
+            frequency: 40.5,
+            waveform: Waveform::SmoothedTriangle,
+            k: 0.9,
+        };
         let (p, pd, _) = d.state(0.25 / 40.5);
         assert!((p - 1.6).abs() < 1e-12 && pd.abs() < 1e-9);
     }

@@ -256,14 +256,22 @@ mod tests {
                 );
                 for i in 0..NDOF {
                     let body = (r * col(i))[c];
-                    assert!((body - grad[i]).abs() < 1e-12, "J[{c},{i}] {body} vs {}", grad[i]);
+                    assert!(
+                        (body - grad[i]).abs() < 1e-12,
+                        "J[{c},{i}] {body} vs {}",
+                        grad[i]
+                    );
                 }
                 // d²/dε² r(w + ε ẇ) = ẇᵀ∇²r ẇ = R κ.
                 let arr: [Dual2_64; NDOF] =
                     std::array::from_fn(|i| Dual2_64::new(w[i], wd[i], 0.0));
                 let p = position(&g, x0, y0, &arr)[c];
                 let rk = (r * kappa)[c];
-                assert!((p.v2 - rk).abs() < 1e-9 * (1.0 + rk.abs()), "κ[{c}] {} vs {rk}", p.v2);
+                assert!(
+                    (p.v2 - rk).abs() < 1e-9 * (1.0 + rk.abs()),
+                    "κ[{c}] {} vs {rk}",
+                    p.v2
+                );
                 // Velocity J ẇ.
                 let v = if y0 == 0.0 { k.v0 } else { k.v0 + y0 * k.v1 };
                 assert!(((r * v)[c] - p.v1).abs() < 1e-11);

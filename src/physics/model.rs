@@ -191,21 +191,23 @@ impl Model {
         }
     }
 
-    /// Newton iteration matrix for the unknown ẅ when w = w_p + c_q ẅ and
-    /// ẇ = ẇ_p + c_v ẅ (Newmark: c_q = βΔt², c_v = γΔt):
-    /// S = M + M_am + c_q (∂²U/∂w² + spring stiffness). Velocity and
-    /// geometric terms of inertia and aerodynamics are left out (they are
-    /// O(Ω Δt) smaller); Newton then converges linearly to the exact residual.
-    /// With c_q = 0 it is exactly ∂f/∂ẅ.
-    pub fn iteration_matrix(&self, w: &DofVec, wd: &DofVec, c_q: f64) -> DofMat {
-        let fr = Frame::new(w, wd);
-        let mut s = DofMat::zeros();
-        for st in &self.gauss {
-            s += self.mass.matrix(&self.kin_at(st, w, wd, &fr)) * st.weight;
-        }
+    /// Plate mass matrix M(w) = ∬ ρh JᵀJ dA.
+    pub fn mass_matrix(&self, w: &DofVec) -> DofMat {
+        let fr = Frame::new(w, &DofVec::zeros());
+        self.gauss.iter().fold(DofMat::zeros(), |m, st| {
+            m + self.mass.matrix(&self.kin_at(st, w, &DofVec::zeros(), &fr)) * st.weight
+        })
+    }
+
+    /// ∂f/∂ẅ = M + M_am exactly (f is affine in ẅ; M_am, the added mass of
+    /// §4, is not symmetric).
+    pub fn acceleration_jacobian(&self, w: &DofVec, wd: &DofVec) -> DofMat {
+        let mut s = self.mass_matrix(w);
         if self.aero.rho > 0.0 {
+            let fr = Frame::new(w, wd);
             let (rho, c) = (self.aero.rho, self.aero.chord);
-            let (mt, mr) = (0.25 * std::f64::consts::PI * rho * c * c, 0.125 * std::f64::consts::PI * rho * c.powi(3));
+            let mt = 0.25 * std::f64::consts::PI * rho * c * c;
+            let mr = 0.125 * std::f64::consts::PI * rho * c.powi(3);
             for st in &self.strips {
                 let k = self.kin_at(st, w, wd, &fr);
                 let (j0n, j1n) = k.project(&k.n);
@@ -214,15 +216,17 @@ impl Model {
                     * st.weight;
             }
         }
-        if c_q > 0.0 {
-            let mut k = self.plate.hessian(&self.gauss, w);
-            k[(dof::ALPHA, dof::ALPHA)] += self.k_alpha;
-            if !self.is_rigid() {
-                k[(dof::PHI_W, dof::PHI_W)] += self.k_phi;
-            }
-            s += k * c_q;
-        }
         s
+    }
+
+    /// Tangent stiffness ∂²V/∂w² (plate and root springs).
+    pub fn stiffness(&self, w: &DofVec) -> DofMat {
+        let mut k = self.plate.hessian(&self.gauss, w);
+        k[(dof::ALPHA, dof::ALPHA)] += self.k_alpha;
+        if !self.is_rigid() {
+            k[(dof::PHI_W, dof::PHI_W)] += self.k_phi;
+        }
+        k
     }
 
     /// Driver torque Q_φ.
@@ -259,7 +263,8 @@ impl Model {
             .map(|st| self.mass.kinetic(&self.kin_at(st, w, wd, &fr)) * st.weight)
             .sum::<f64>()
             + 0.5 * self.driver_inertia * d.phid * d.phid;
-        let mut potential = self.plate.energy_at(&self.gauss, w) + 0.5 * self.k_alpha * w[dof::ALPHA].powi(2);
+        let mut potential =
+            self.plate.energy_at(&self.gauss, w) + 0.5 * self.k_alpha * w[dof::ALPHA].powi(2);
         if !self.is_rigid() {
             potential += 0.5 * self.k_phi * (w[dof::PHI_W] - d.phi).powi(2);
         }

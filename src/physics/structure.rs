@@ -76,7 +76,9 @@ impl Plate {
         let wy = cz.clone() * se.clone();
         let wxx = (
             s.clone() * cz.clone() * dzeta.clone() * 2.0
-                + s.clone() * x0 * (cz.clone() * ddzeta.clone() - sz.clone() * dzeta.clone() * dzeta.clone()),
+                + s.clone()
+                    * x0
+                    * (cz.clone() * ddzeta.clone() - sz.clone() * dzeta.clone() * dzeta.clone()),
             -(cz.clone() * se.clone() * dzeta.clone() * dzeta.clone())
                 - sz.clone() * ce.clone() * deta.clone() * dzeta.clone() * 2.0
                 - sz.clone() * se.clone() * ddzeta
@@ -157,7 +159,12 @@ impl MassMoments {
     }
 
     /// Per-unit-span inertial generalized force ∫ ρh Jᵀ a dy0.
-    pub fn force(&self, k: &Kin, a0: &nalgebra::Vector3<f64>, a1: &nalgebra::Vector3<f64>) -> DofVec {
+    pub fn force(
+        &self,
+        k: &Kin,
+        a0: &nalgebra::Vector3<f64>,
+        a1: &nalgebra::Vector3<f64>,
+    ) -> DofVec {
         let [m0, m1, m2] = self.0;
         let (j0a0, j1a0) = k.project(a0);
         let (j0a1, j1a1) = k.project(a1);
@@ -187,6 +194,7 @@ where
     T: std::ops::Add<Output = T> + std::ops::Mul<f64, Output = T>,
     F: FnMut(&Station) -> T,
 {
-    stations.iter().fold(zero, |acc, st| acc + f(st) * st.weight)
+    stations
+        .iter()
+        .fold(zero, |acc, st| acc + f(st) * st.weight)
 }
-
