@@ -7,8 +7,12 @@
 //! - [`integrate`]: Newmark time stepping and the periodic steady state;
 //! - [`simulate`]: one evaluation, rest → periodic state → cycle means;
 //! - [`optimize`]: generic constrained optimizers (they never see the wing);
-//! - [`io`]: problem files, overrides, JSON/CSV output.
+//! - [`design`]: the wing design problem (`[optimize]`, `[vehicle]`);
+//! - [`io`]: problem files, overrides, JSON/CSV/plot output;
+//! - [`cli`]: the `flapopt` command line.
 
+pub mod cli;
+pub mod design;
 pub mod integrate;
 pub mod io;
 pub mod optimize;

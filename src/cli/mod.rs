@@ -1,0 +1,85 @@
+//! The `flapopt` command line: argument definitions and the commands.
+
+mod simulate;
+
+use std::io::Write;
+use std::path::PathBuf;
+
+use clap::{Args, Parser, Subcommand, ValueEnum};
+
+use crate::io::output::OutputError;
+use crate::io::problem::DEFAULT_ORIGIN;
+use crate::io::{parse_overrides, ProblemError, ProblemFile};
+use crate::simulate::SimError;
+
+/// Spring design for flexible flapping wings.
+#[derive(Debug, Parser)]
+#[command(name = "flapopt", version, about)]
+pub struct Cli {
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+#[derive(Debug, Subcommand)]
+pub enum Command {
+    /// Simulate one problem to its periodic steady state and report the cycle means.
+    Simulate(ProblemArgs),
+}
+
+/// What every command takes: the problem, overrides, and where results go.
+#[derive(Debug, Args)]
+pub struct ProblemArgs {
+    /// Problem file (TOML); the built-in hawkmoth benchmark when omitted.
+    pub problem: Option<PathBuf>,
+    /// Override one value before validation, e.g. --set wing.span_m=0.05 (repeatable).
+    #[arg(long = "set", value_name = "SECTION.KEY=VALUE")]
+    pub set: Vec<String>,
+    /// Output format on stdout.
+    #[arg(long, value_enum, default_value_t = Format::Text)]
+    pub format: Format,
+    /// Also write the result files into this directory (created if needed).
+    #[arg(long, value_name = "DIR")]
+    pub out: Option<PathBuf>,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum Format {
+    /// A short human summary.
+    Text,
+    /// One JSON object.
+    Json,
+}
+
+/// Why a command failed (printed as one `error: ...` line).
+#[derive(Debug, thiserror::Error)]
+pub enum CliError {
+    #[error(transparent)]
+    Problem(#[from] ProblemError),
+    #[error("simulation failed: {0}")]
+    Simulation(#[from] SimError),
+    #[error(transparent)]
+    Output(#[from] OutputError),
+    #[error("cannot write to stdout: {0}")]
+    Stdout(#[from] std::io::Error),
+}
+
+impl ProblemArgs {
+    /// How the problem is named in messages.
+    pub fn origin(&self) -> String {
+        self.problem
+            .as_ref()
+            .map_or_else(|| DEFAULT_ORIGIN.to_string(), |p| p.display().to_string())
+    }
+
+    /// Load the problem with its overrides.
+    pub fn load(&self) -> Result<ProblemFile, ProblemError> {
+        ProblemFile::load(self.problem.as_deref(), &parse_overrides(&self.set)?)
+    }
+}
+
+/// Run the parsed command, writing its report to `stdout`.
+pub fn run(cli: &Cli, stdout: &mut dyn Write) -> Result<(), CliError> {
+    match &cli.command {
+        Command::Simulate(args) => simulate::run(args, stdout),
+    }
+}

@@ -1,0 +1,226 @@
+//! The problem file's `[optimize]` and `[vehicle]` sections: what to
+//! optimise, under which constraints, over which variables.
+
+use std::collections::BTreeMap;
+
+use serde::{Deserialize, Serialize};
+
+use crate::params::Params;
+
+/// `[optimize]`: the wing design problem.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct OptimizeSpec {
+    #[serde(default)]
+    pub objective: Objective,
+    /// Which mean power divides the lift in PL.
+    #[serde(default)]
+    pub power: PowerMeasure,
+    /// Constraint L̄ ≥ min_lift_n (or derived from `[vehicle]`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub min_lift_n: Option<f64>,
+    /// Optional constraint on the power in PL.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub max_power_w: Option<f64>,
+    /// Optional constraint on the wing-root pitch amplitude.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub max_pitch_amplitude_deg: Option<f64>,
+    /// Optional constraint on the tip bending amplitude.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub max_tip_bending_deg: Option<f64>,
+    /// Optimizer name: one of [`METHODS`]; the optimizer's default when absent.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub method: Option<String>,
+    /// Maximum number of simulations; the optimizer's default when absent.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub budget: Option<usize>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub seed: Option<u64>,
+    /// The design variables, each with its box and scale.
+    pub variables: BTreeMap<DesignVariable, VariableSpec>,
+}
+
+/// Optimizer names accepted by `method` (those of `optimize::Method`).
+pub const METHODS: [&str; 4] = ["nelder-mead", "pso", "surrogate", "hybrid"];
+
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Objective {
+    /// Maximise PL = L̄ / P.
+    #[default]
+    LiftPerPower,
+}
+
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum PowerMeasure {
+    /// Net mean power P̄ (negative work recovered).
+    #[default]
+    Net,
+    /// Mean positive power P̄₊ (no recovery).
+    Positive,
+}
+
+/// A model parameter the optimizer may change.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize, Deserialize)]
+pub enum DesignVariable {
+    #[serde(rename = "k_alpha_nm_per_rad")]
+    KAlpha,
+    #[serde(rename = "k_phi_nm_per_rad")]
+    KPhi,
+    #[serde(rename = "amplitude_deg")]
+    Amplitude,
+    #[serde(rename = "frequency_hz")]
+    Frequency,
+}
+
+impl DesignVariable {
+    /// The key in `[optimize.variables]` (and the history.csv column).
+    pub fn key(self) -> &'static str {
+        match self {
+            DesignVariable::KAlpha => "k_alpha_nm_per_rad",
+            DesignVariable::KPhi => "k_phi_nm_per_rad",
+            DesignVariable::Amplitude => "amplitude_deg",
+            DesignVariable::Frequency => "frequency_hz",
+        }
+    }
+
+    /// The dotted model field it sets.
+    pub fn field(self) -> &'static str {
+        match self {
+            DesignVariable::KAlpha => "hinge.k_alpha_nm_per_rad",
+            DesignVariable::KPhi => "thorax.k_phi_nm_per_rad",
+            DesignVariable::Amplitude => "drive.amplitude_deg",
+            DesignVariable::Frequency => "drive.frequency_hz",
+        }
+    }
+
+    fn slot(self, p: &mut Params) -> &mut f64 {
+        match self {
+            DesignVariable::KAlpha => &mut p.hinge.k_alpha_nm_per_rad,
+            DesignVariable::KPhi => &mut p.thorax.k_phi_nm_per_rad,
+            DesignVariable::Amplitude => &mut p.drive.amplitude_deg,
+            DesignVariable::Frequency => &mut p.drive.frequency_hz,
+        }
+    }
+
+    pub fn get(self, p: &Params) -> f64 {
+        match self {
+            DesignVariable::KAlpha => p.hinge.k_alpha_nm_per_rad,
+            DesignVariable::KPhi => p.thorax.k_phi_nm_per_rad,
+            DesignVariable::Amplitude => p.drive.amplitude_deg,
+            DesignVariable::Frequency => p.drive.frequency_hz,
+        }
+    }
+
+    pub fn set(self, p: &mut Params, value: f64) {
+        *self.slot(p) = value;
+    }
+}
+
+/// `[optimize.variables.NAME]`: the box of one variable, in physical units.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct VariableSpec {
+    pub min: f64,
+    pub max: f64,
+    #[serde(default)]
+    pub scale: Scale,
+    /// Optional starting value (physical units, inside [min, max]).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub start: Option<f64>,
+}
+
+/// How [min, max] maps onto the optimizer's [0, 1].
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Scale {
+    #[default]
+    Linear,
+    Log,
+}
+
+impl VariableSpec {
+    /// Physical value at normalised coordinate `u` (clamped to [0, 1]).
+    pub fn from_unit(&self, u: f64) -> f64 {
+        let u = u.clamp(0.0, 1.0);
+        match self.scale {
+            Scale::Linear => self.min + u * (self.max - self.min),
+            Scale::Log => (self.min.ln() + u * (self.max.ln() - self.min.ln())).exp(),
+        }
+    }
+
+    /// Normalised coordinate of physical value `v`.
+    pub fn to_unit(&self, v: f64) -> f64 {
+        match self.scale {
+            Scale::Linear => (v - self.min) / (self.max - self.min),
+            Scale::Log => (v.ln() - self.min.ln()) / (self.max.ln() - self.min.ln()),
+        }
+    }
+}
+
+/// `[vehicle]`: sets the lift constraint from the weight to carry.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Vehicle {
+    pub mass_kg: f64,
+    #[serde(default = "default_wings")]
+    pub wings: u32,
+    /// Factor on the weight share of one wing.
+    #[serde(default = "default_lift_margin")]
+    pub lift_margin: f64,
+}
+
+fn default_wings() -> u32 {
+    2
+}
+fn default_lift_margin() -> f64 {
+    1.0
+}
+
+/// Standard gravity (m/s²).
+pub const GRAVITY_M_S2: f64 = 9.81;
+
+impl Vehicle {
+    /// Mean lift one wing must produce: margin · m · g / wings.
+    pub fn min_lift_n(&self) -> f64 {
+        self.lift_margin * self.mass_kg * GRAVITY_M_S2 / f64::from(self.wings)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn scales_round_trip() {
+        for scale in [Scale::Linear, Scale::Log] {
+            let v = VariableSpec {
+                min: 1e-4,
+                max: 3e-3,
+                scale,
+                start: None,
+            };
+            assert!((v.from_unit(0.0) - 1e-4).abs() < 1e-15);
+            assert!((v.from_unit(1.0) - 3e-3).abs() < 1e-15);
+            assert!((v.to_unit(v.from_unit(0.3)) - 0.3).abs() < 1e-12);
+        }
+        let log = VariableSpec {
+            min: 1e-4,
+            max: 1e-2,
+            scale: Scale::Log,
+            start: None,
+        };
+        assert!((log.from_unit(0.5) - 1e-3).abs() < 1e-15);
+    }
+
+    #[test]
+    fn vehicle_lift_share() {
+        let v = Vehicle {
+            mass_kg: 0.004,
+            wings: 2,
+            lift_margin: 1.0,
+        };
+        assert!((v.min_lift_n() - 0.01962).abs() < 1e-12);
+    }
+}

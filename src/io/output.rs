@@ -1,0 +1,294 @@
+//! Output writers shared by the commands: the text summary, the JSON report,
+//! the final-cycle CSV, and the output directory.
+
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+
+use serde::Serialize;
+
+use crate::params::Params;
+use crate::simulate::{SimResult, TimeSeries};
+
+/// The crate version written into every report.
+pub const VERSION: &str = env!("CARGO_PKG_VERSION");
+
+/// Why an output could not be written.
+#[derive(Debug, thiserror::Error)]
+pub enum OutputError {
+    #[error("cannot create output directory {path}: {reason}")]
+    CreateDir { path: String, reason: String },
+    #[error("cannot write {path}: {reason}")]
+    Write { path: String, reason: String },
+    #[error("cannot encode {what}: {reason}")]
+    Encode { what: String, reason: String },
+}
+
+impl OutputError {
+    pub fn write(path: &Path, reason: impl ToString) -> Self {
+        OutputError::Write {
+            path: path.display().to_string(),
+            reason: reason.to_string(),
+        }
+    }
+}
+
+/// The JSON object of one simulation: the result, the parameters as run,
+/// and the crate version.
+#[derive(Debug, Serialize)]
+pub struct SimulateReport<'a> {
+    #[serde(flatten)]
+    pub result: &'a SimResult,
+    pub problem: &'a Params,
+    pub version: &'static str,
+}
+
+impl<'a> SimulateReport<'a> {
+    pub fn new(result: &'a SimResult, problem: &'a Params) -> Self {
+        SimulateReport {
+            result,
+            problem,
+            version: VERSION,
+        }
+    }
+}
+
+/// Pretty JSON text of `value` (one object, trailing newline).
+pub fn to_json<T: Serialize + ?Sized>(value: &T) -> Result<String, OutputError> {
+    let mut text = serde_json::to_string_pretty(value).map_err(|e| OutputError::Encode {
+        what: "JSON".to_string(),
+        reason: e.to_string(),
+    })?;
+    text.push('\n');
+    Ok(text)
+}
+
+/// Create `dir` (and its parents) if needed.
+pub fn create_out_dir(dir: &Path) -> Result<(), OutputError> {
+    std::fs::create_dir_all(dir).map_err(|e| OutputError::CreateDir {
+        path: dir.display().to_string(),
+        reason: e.to_string(),
+    })
+}
+
+/// Write `text` to `path`.
+pub fn write_text(path: &Path, text: &str) -> Result<(), OutputError> {
+    std::fs::write(path, text).map_err(|e| OutputError::write(path, e))
+}
+
+/// The CSV columns of a [`TimeSeries`], in file order.
+pub fn timeseries_columns(ts: &TimeSeries) -> [(&'static str, &[f64]); 16] {
+    [
+        ("t_s", &ts.t_s),
+        ("phi_rad", &ts.phi),
+        ("phi_w_rad", &ts.phi_w),
+        ("alpha_rad", &ts.alpha),
+        ("tip_twist_rad", &ts.tip_twist),
+        ("tip_bending_rad", &ts.tip_bending),
+        ("u_m", &ts.u_m),
+        ("lift_n", &ts.lift_n),
+        ("lift_translational_n", &ts.lift_translational_n),
+        ("lift_rotational_n", &ts.lift_rotational_n),
+        ("lift_coupling_n", &ts.lift_coupling_n),
+        ("lift_added_mass_n", &ts.lift_added_mass_n),
+        ("power_w", &ts.power_w),
+        ("power_inertial_w", &ts.power_inertial_w),
+        ("power_aero_w", &ts.power_aero_w),
+        ("power_elastic_w", &ts.power_elastic_w),
+    ]
+}
+
+/// Write named columns as CSV (a header row, then one row per index).
+pub fn write_columns_csv(path: &Path, columns: &[(&str, &[f64])]) -> Result<(), OutputError> {
+    let rows = columns.first().map_or(0, |(_, c)| c.len());
+    if let Some((name, c)) = columns.iter().find(|(_, c)| c.len() != rows) {
+        return Err(OutputError::write(
+            path,
+            format!("column {name} has {} rows, expected {rows}", c.len()),
+        ));
+    }
+    let mut w = csv::Writer::from_path(path).map_err(|e| OutputError::write(path, e))?;
+    w.write_record(columns.iter().map(|(name, _)| *name))
+        .map_err(|e| OutputError::write(path, e))?;
+    for i in 0..rows {
+        w.write_record(columns.iter().map(|(_, c)| c[i].to_string()))
+            .map_err(|e| OutputError::write(path, e))?;
+    }
+    w.flush().map_err(|e| OutputError::write(path, e))
+}
+
+/// Write `summary.json` and `timeseries.csv` of one simulation into `dir`.
+pub fn write_simulate_outputs(
+    dir: &Path,
+    result: &SimResult,
+    problem: &Params,
+) -> Result<Vec<PathBuf>, OutputError> {
+    create_out_dir(dir)?;
+    let summary = dir.join("summary.json");
+    write_text(&summary, &to_json(&SimulateReport::new(result, problem))?)?;
+    let series = dir.join("timeseries.csv");
+    write_columns_csv(&series, &timeseries_columns(&result.final_cycle))?;
+    Ok(vec![summary, series])
+}
+
+/// The human summary of one simulation.
+pub fn simulate_text(origin: &str, r: &SimResult) -> String {
+    let a = &r.amplitude_deg;
+    let s = &r.stats;
+    let mut t = String::new();
+    // Writing into a String cannot fail.
+    let _ = writeln!(t, "flapopt {VERSION} simulate: {origin}");
+    let _ = writeln!(t, "  mean lift L̄               {:.6e} N", r.mean_lift_n);
+    let _ = writeln!(t, "  mean power P̄              {:.6e} W", r.mean_power_w);
+    let _ = writeln!(
+        t,
+        "  mean positive power P̄₊    {:.6e} W",
+        r.mean_positive_power_w
+    );
+    let _ = writeln!(
+        t,
+        "  aerodynamic dissipation   {:.6e} W",
+        r.mean_aero_dissipation_w
+    );
+    let _ = writeln!(
+        t,
+        "  lift per power PL = L̄/P̄   {:.6} N/W",
+        r.lift_per_power_n_per_w
+    );
+    let _ = writeln!(
+        t,
+        "  amplitudes                φ_w {:.3}°, α {:.3}°, tip twist {:.3}°, tip bending {:.3}°",
+        a.phi_w, a.alpha, a.tip_twist, a.tip_bending
+    );
+    let _ = writeln!(t, "  phase lag of φ_w behind φ {:.3}°", r.phase_lag_deg);
+    let _ = writeln!(
+        t,
+        "  periodic state            {} after {} cycles (mismatch {:.2e})",
+        if r.converged {
+            "converged"
+        } else {
+            "NOT converged"
+        },
+        r.cycles,
+        s.periodic_residual
+    );
+    let _ = writeln!(
+        t,
+        "  work                      {} steps, {} Newton iterations, {} residuals, {} factorizations",
+        s.steps, s.newton_iterations, s.residual_evaluations, s.factorizations
+    );
+    t
+}
+
+#[cfg(test)]
+pub(crate) mod tests {
+    use super::*;
+    use crate::simulate::{Amplitudes, Stats};
+
+    /// A made-up result with a short final cycle.
+    pub(crate) fn sample_result() -> SimResult {
+        let n = 4;
+        let col = |k: f64| (0..n).map(|i| k * i as f64).collect::<Vec<_>>();
+        SimResult {
+            mean_lift_n: 0.021,
+            mean_power_w: 0.05,
+            mean_positive_power_w: 0.07,
+            mean_aero_dissipation_w: 0.04,
+            lift_per_power_n_per_w: 0.42,
+            converged: true,
+            cycles: 12,
+            amplitude_deg: Amplitudes {
+                phi_w: 61.0,
+                alpha: 40.0,
+                tip_twist: 3.0,
+                tip_bending: 2.0,
+            },
+            phase_lag_deg: 5.0,
+            stats: Stats {
+                cycles: 12,
+                steps: 4800,
+                ..Stats::default()
+            },
+            final_cycle: TimeSeries {
+                t_s: col(0.01),
+                phi: col(1.0),
+                phi_w: col(1.0),
+                alpha: col(1.0),
+                tip_twist: col(1.0),
+                tip_bending: col(1.0),
+                u_m: col(1.0),
+                lift_n: col(1.0),
+                lift_translational_n: col(1.0),
+                lift_rotational_n: col(1.0),
+                lift_coupling_n: col(1.0),
+                lift_added_mass_n: col(1.0),
+                power_w: col(1.0),
+                power_inertial_w: col(1.0),
+                power_aero_w: col(1.0),
+                power_elastic_w: col(1.0),
+            },
+        }
+    }
+
+    fn params() -> Params {
+        crate::io::ProblemFile::from_toml(crate::io::problem::HAWKMOTH_BENCHMARK, "t", &[])
+            .unwrap()
+            .params
+    }
+
+    #[test]
+    fn report_has_result_problem_and_version() {
+        let r = sample_result();
+        let p = params();
+        let v: serde_json::Value =
+            serde_json::from_str(&to_json(&SimulateReport::new(&r, &p)).unwrap()).unwrap();
+        for key in [
+            "mean_lift_n",
+            "mean_power_w",
+            "mean_positive_power_w",
+            "mean_aero_dissipation_w",
+            "lift_per_power_n_per_w",
+            "converged",
+            "cycles",
+            "phase_lag_deg",
+        ] {
+            assert!(v.get(key).is_some(), "{key}");
+        }
+        assert_eq!(v["amplitude_deg"]["tip_bending"], 2.0);
+        assert_eq!(v["stats"]["steps"], 4800);
+        assert_eq!(v["problem"]["wing"]["span_m"], 0.06);
+        assert_eq!(v["version"], VERSION);
+        assert!(v.get("final_cycle").is_none());
+    }
+
+    #[test]
+    fn writes_summary_and_timeseries() {
+        let dir = std::env::temp_dir().join(format!("flapopt-out-{}", std::process::id()));
+        let files =
+            write_simulate_outputs(&dir.join("nested"), &sample_result(), &params()).unwrap();
+        assert_eq!(files.len(), 2);
+        let csv = std::fs::read_to_string(&files[1]).unwrap();
+        let mut lines = csv.lines();
+        assert_eq!(
+            lines.next().unwrap(),
+            "t_s,phi_rad,phi_w_rad,alpha_rad,tip_twist_rad,tip_bending_rad,u_m,lift_n,\
+             lift_translational_n,lift_rotational_n,lift_coupling_n,lift_added_mass_n,\
+             power_w,power_inertial_w,power_aero_w,power_elastic_w"
+        );
+        assert_eq!(lines.count(), 4);
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    #[test]
+    fn ragged_columns_are_an_error() {
+        let path = std::env::temp_dir().join("flapopt-ragged.csv");
+        let e = write_columns_csv(&path, &[("a", &[1.0, 2.0]), ("b", &[1.0])]).unwrap_err();
+        assert!(e.to_string().contains("column b has 1 rows, expected 2"));
+    }
+
+    #[test]
+    fn text_summary_mentions_the_numbers() {
+        let t = simulate_text("x.toml", &sample_result());
+        assert!(t.contains("x.toml") && t.contains("converged after 12 cycles"));
+        assert!(t.contains("4800 steps"));
+    }
+}

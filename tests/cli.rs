@@ -1,0 +1,236 @@
+//! Bad input to `flapopt simulate`: one-line errors, non-zero exit, no panic.
+
+mod common;
+
+use common::{benchmark_text, flapopt, problem_path, scratch};
+
+/// Assert a one-line `error: ...` naming every needle, non-zero exit.
+fn assert_error(args: &[&str], needles: &[&str]) {
+    let run = flapopt(args);
+    assert!(!run.success, "{args:?} succeeded: {}", run.stdout);
+    assert_eq!(run.code, Some(1), "{args:?}: {}", run.stderr);
+    assert!(
+        !run.stderr.contains("panicked"),
+        "{args:?} panicked: {}",
+        run.stderr
+    );
+    let lines: Vec<&str> = run.stderr.lines().collect();
+    assert_eq!(lines.len(), 1, "{args:?}: not one line: {}", run.stderr);
+    assert!(lines[0].starts_with("error: "), "{args:?}: {}", lines[0]);
+    for needle in needles {
+        assert!(
+            lines[0].contains(needle),
+            "{args:?}: `{needle}` not in {}",
+            lines[0]
+        );
+    }
+    assert!(run.stdout.is_empty(), "{args:?} printed: {}", run.stdout);
+}
+
+/// Write `text` as a problem file in a scratch directory; its path.
+fn problem_file(name: &str, text: &str) -> String {
+    let path = scratch(name).join("problem.toml");
+    std::fs::write(&path, text).expect("write problem");
+    path.display().to_string()
+}
+
+#[test]
+fn missing_file_names_path_and_reason() {
+    assert_error(
+        &["simulate", "/nonexistent/p.toml"],
+        &["/nonexistent/p.toml", "No such file"],
+    );
+}
+
+#[test]
+fn malformed_toml_gives_line_and_column() {
+    let path = problem_file("syntax", "[wing]\nspan_m = 0.06\nchord_m = [\n");
+    assert_error(
+        &["simulate", &path],
+        &[&path, "malformed TOML at line 3, column"],
+    );
+}
+
+#[test]
+fn unknown_keys_name_the_key_and_the_allowed_ones() {
+    let path = problem_file("top", &format!("colour = \"red\"\n{}", benchmark_text()));
+    assert_error(
+        &["simulate", &path],
+        &[
+            "unknown key `colour`",
+            "wing, hinge, thorax, drive, air, numerics, optimize, vehicle",
+        ],
+    );
+    let text = benchmark_text().replacen("[hinge]\n", "[hinge]\nk_beta = 1\n", 1);
+    let path = problem_file("section", &text);
+    assert_error(
+        &["simulate", &path],
+        &["unknown key `hinge.k_beta`", "k_alpha_nm_per_rad"],
+    );
+}
+
+#[test]
+fn wrong_type_names_the_key() {
+    let text = benchmark_text().replacen("span_m = 0.06", "span_m = \"wide\"", 1);
+    let path = problem_file("type", &text);
+    assert_error(
+        &["simulate", &path],
+        &["wing.span_m", "invalid type", "\"wide\""],
+    );
+}
+
+#[test]
+fn out_of_range_values_name_field_value_and_range() {
+    for (set, needles) in [
+        ("wing.span_m=0", ["wing.span_m = 0", "> 0"]),
+        ("wing.chord_m=-0.02", ["wing.chord_m = -0.02", "> 0"]),
+        ("wing.thickness_m=0", ["wing.thickness_m = 0", "> 0"]),
+        (
+            "wing.density_kg_m3=-50",
+            ["wing.density_kg_m3 = -50", "> 0"],
+        ),
+        (
+            "wing.youngs_modulus_pa=0",
+            ["wing.youngs_modulus_pa = 0", "> 0"],
+        ),
+        (
+            "wing.poisson_ratio=0.5",
+            ["wing.poisson_ratio = 0.5", "(-1, 0.5)"],
+        ),
+        (
+            "wing.poisson_ratio=-1.5",
+            ["wing.poisson_ratio = -1.5", "(-1, 0.5)"],
+        ),
+        (
+            "hinge.k_alpha_nm_per_rad=-1e-4",
+            ["hinge.k_alpha_nm_per_rad = -0.0001", ">= 0"],
+        ),
+        (
+            "thorax.k_phi_nm_per_rad=-0.03",
+            ["thorax.k_phi_nm_per_rad = -0.03", ">= 0"],
+        ),
+        ("drive.frequency_hz=0", ["drive.frequency_hz = 0", "> 0"]),
+        (
+            "drive.amplitude_deg=0",
+            ["drive.amplitude_deg = 0", "(0, 180]"],
+        ),
+        (
+            "drive.amplitude_deg=190",
+            ["drive.amplitude_deg = 190", "(0, 180]"],
+        ),
+        ("numerics.strips=2", ["numerics.strips = 2", "[4,"]),
+        (
+            "numerics.steps_per_cycle=10",
+            ["numerics.steps_per_cycle = 10", "[20,"],
+        ),
+    ] {
+        assert_error(&["simulate", "--set", set], &needles);
+    }
+}
+
+#[test]
+fn bad_overrides_are_one_line_errors() {
+    assert_error(
+        &["simulate", "--set", "wing.colour=red"],
+        &[
+            "unknown key `wing.colour`",
+            "--set wing.colour=red",
+            "span_m",
+        ],
+    );
+    assert_error(
+        &["simulate", "--set", "tail.span_m=1"],
+        &["unknown key `tail`", "wing, hinge"],
+    );
+    assert_error(
+        &["simulate", "--set", "wing.span_m"],
+        &["--set wing.span_m", "section.key=value"],
+    );
+    assert_error(
+        &["simulate", "--set", "wing.span_m=0.0.1"],
+        &["--set wing.span_m=0.0.1", "TOML number"],
+    );
+    assert_error(
+        &["simulate", "--set", "thorax.model=floppy"],
+        &[
+            "thorax.model",
+            "unknown variant `floppy`",
+            "`rigid` or `compliant`",
+        ],
+    );
+}
+
+#[test]
+fn override_reaches_the_field_it_names() {
+    // A valid override passes validation; an invalid value after it is
+    // reported for its own field, so the override landed where it says.
+    assert_error(
+        &[
+            "simulate",
+            "--set",
+            "wing.span_m=0.05",
+            "--set",
+            "wing.chord_m=0",
+        ],
+        &["wing.chord_m = 0"],
+    );
+    assert_error(
+        &["simulate", "--set", "drive.amplitude_deg=-3"],
+        &["drive.amplitude_deg = -3"],
+    );
+}
+
+#[test]
+fn simulation_failure_is_one_line() {
+    // One cycle is too few for a periodic state.
+    let run = flapopt(&["simulate", "--set", "numerics.max_cycles=1"]);
+    if !run.success {
+        assert_eq!(run.stderr.lines().count(), 1, "{}", run.stderr);
+        assert!(
+            run.stderr.starts_with("error: simulation failed: "),
+            "{}",
+            run.stderr
+        );
+    }
+}
+
+#[test]
+fn bad_output_directory_is_reported() {
+    let file = problem_file("outfile", "not a directory");
+    assert_error(
+        &["simulate", "--out", &file],
+        &["cannot create output directory", &file],
+    );
+}
+
+#[test]
+fn bad_format_is_rejected_by_the_parser() {
+    let run = flapopt(&["simulate", "--format", "xml"]);
+    assert!(!run.success);
+    assert!(run.stderr.contains("xml"), "{}", run.stderr);
+}
+
+#[test]
+fn shipped_problems_parse_and_validate() {
+    for name in ["hawkmoth_benchmark.toml", "beetle_validation.toml"] {
+        let path = problem_path(name);
+        let p = flapopt::io::ProblemFile::load(Some(path.as_ref()), &[]);
+        assert!(p.is_ok(), "{name}: {:?}", p.err());
+    }
+}
+
+#[test]
+fn embedded_default_is_the_benchmark_file() {
+    assert_eq!(flapopt::io::problem::HAWKMOTH_BENCHMARK, benchmark_text());
+    let embedded = flapopt::io::ProblemFile::load(None, &[]).expect("default");
+    let path = problem_path("hawkmoth_benchmark.toml");
+    let file = flapopt::io::ProblemFile::load(Some(path.as_ref()), &[]).expect("file");
+    assert_eq!(embedded, file);
+}
+
+#[test]
+fn help_lists_the_subcommand() {
+    let run = flapopt(&["--help"]);
+    assert!(run.success);
+    assert!(run.stdout.contains("simulate"));
+}
