@@ -234,3 +234,85 @@ fn help_lists_the_subcommand() {
     assert!(run.success);
     assert!(run.stdout.contains("simulate"));
 }
+
+#[test]
+fn bad_design_input_is_one_line() {
+    let var = |v: &str, rest: &str| format!("optimize.variables.{v}.{rest}");
+    for (args, needles) in [
+        (
+            vec!["--set".to_string(), var("amplitude_deg", "min=80")],
+            vec!["optimize.variables.amplitude_deg.max = 80", "> min = 80"],
+        ),
+        (
+            vec!["--set".to_string(), var("k_phi_nm_per_rad", "min=-1")],
+            vec!["k_phi_nm_per_rad.min = -1", "> 0 for scale = \"log\""],
+        ),
+        (
+            vec!["--set".to_string(), var("k_alpha_nm_per_rad", "start=1")],
+            vec![
+                "k_alpha_nm_per_rad.start = 1",
+                "[min, max] = [0.0001, 0.003]",
+            ],
+        ),
+        (
+            vec!["--set".to_string(), var("k_beta", "min=1")],
+            vec![
+                "optimize.variables",
+                "unknown variant `k_beta`",
+                "k_alpha_nm_per_rad",
+            ],
+        ),
+        (
+            vec!["--set".to_string(), var("amplitude_deg", "scale=cubic")],
+            vec![
+                "amplitude_deg.scale",
+                "unknown variant `cubic`",
+                "`linear` or `log`",
+            ],
+        ),
+        (
+            vec!["--set".to_string(), "optimize.colour=1".to_string()],
+            vec!["unknown key `optimize.colour`", "min_lift_n"],
+        ),
+        (
+            vec!["--budget".to_string(), "0".to_string()],
+            vec!["--budget = 0", ">= 1"],
+        ),
+        (
+            vec!["--set".to_string(), "optimize.budget=0".to_string()],
+            vec!["optimize.budget = 0"],
+        ),
+        (
+            vec!["--method".to_string(), "gradient".to_string()],
+            vec![
+                "--method = \"gradient\"",
+                "nelder-mead, pso, surrogate, hybrid",
+            ],
+        ),
+        (
+            vec!["--set".to_string(), "optimize.method=gradient".to_string()],
+            vec!["optimize.method = \"gradient\""],
+        ),
+        (
+            vec!["--set".to_string(), "vehicle.mass_kg=0.004".to_string()],
+            vec!["optimize.min_lift_n", "[vehicle]", "not both"],
+        ),
+        (
+            vec!["--min-lift".to_string(), "0".to_string()],
+            vec!["--min-lift = 0", "> 0"],
+        ),
+        (
+            vec!["--set".to_string(), "thorax.model=rigid".to_string()],
+            vec!["k_phi_nm_per_rad", "compliant"],
+        ),
+        (
+            vec![problem_path("beetle_validation.toml")],
+            vec!["beetle_validation.toml", "no [optimize] section"],
+        ),
+    ] {
+        let mut full = vec!["optimize"];
+        full.extend(args.iter().map(String::as_str));
+        let needles: Vec<&str> = needles.to_vec();
+        assert_error(&full, &needles);
+    }
+}

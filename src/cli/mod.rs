@@ -1,12 +1,16 @@
 //! The `flapopt` command line: argument definitions and the commands.
 
+mod optimize;
 mod simulate;
+
+pub use optimize::OptimizeArgs;
 
 use std::io::Write;
 use std::path::PathBuf;
 
 use clap::{Args, Parser, Subcommand, ValueEnum};
 
+use crate::design::DesignError;
 use crate::io::output::OutputError;
 use crate::io::problem::DEFAULT_ORIGIN;
 use crate::io::{parse_overrides, ProblemError, ProblemFile};
@@ -24,6 +28,8 @@ pub struct Cli {
 pub enum Command {
     /// Simulate one problem to its periodic steady state and report the cycle means.
     Simulate(ProblemArgs),
+    /// Optimise the springs: maximise lift per power under the problem's [optimize] section.
+    Optimize(OptimizeArgs),
 }
 
 /// What every command takes: the problem, overrides, and where results go.
@@ -57,8 +63,12 @@ pub enum CliError {
     Problem(#[from] ProblemError),
     #[error("simulation failed: {0}")]
     Simulation(#[from] SimError),
+    #[error("{origin}: {error}")]
+    Design { origin: String, error: DesignError },
     #[error(transparent)]
     Output(#[from] OutputError),
+    #[error("{0}")]
+    Unavailable(&'static str),
     #[error("cannot write to stdout: {0}")]
     Stdout(#[from] std::io::Error),
 }
@@ -81,5 +91,6 @@ impl ProblemArgs {
 pub fn run(cli: &Cli, stdout: &mut dyn Write) -> Result<(), CliError> {
     match &cli.command {
         Command::Simulate(args) => simulate::run(args, stdout),
+        Command::Optimize(args) => optimize::run(args, stdout),
     }
 }

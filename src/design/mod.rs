@@ -1,8 +1,10 @@
-//! The wing design problem: the `[optimize]` schema and (phase 2) the
+//! The wing design problem: the `[optimize]`/`[vehicle]` schema and the
 //! [`ConstrainedProblem`](crate::optimize::ConstrainedProblem) that runs it.
 
+pub mod problem;
 pub mod spec;
 
+pub use problem::{Constraint, DesignError, RunChoice, WingDesign};
 pub use spec::{
     DesignVariable, Objective, OptimizeSpec, PowerMeasure, Scale, VariableSpec, Vehicle, METHODS,
 };

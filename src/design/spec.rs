@@ -144,10 +144,14 @@ impl VariableSpec {
     /// Physical value at normalised coordinate `u` (clamped to [0, 1]).
     pub fn from_unit(&self, u: f64) -> f64 {
         let u = u.clamp(0.0, 1.0);
-        match self.scale {
-            Scale::Linear => self.min + u * (self.max - self.min),
-            Scale::Log => (self.min.ln() + u * (self.max.ln() - self.min.ln())).exp(),
+        if u == 1.0 {
+            return self.max;
         }
+        let v = match self.scale {
+            Scale::Linear => self.min + u * (self.max - self.min),
+            Scale::Log => self.min * (self.max / self.min).powf(u),
+        };
+        v.clamp(self.min, self.max)
     }
 
     /// Normalised coordinate of physical value `v`.
@@ -201,8 +205,9 @@ mod tests {
                 scale,
                 start: None,
             };
-            assert!((v.from_unit(0.0) - 1e-4).abs() < 1e-15);
-            assert!((v.from_unit(1.0) - 3e-3).abs() < 1e-15);
+            assert_eq!(v.from_unit(0.0), 1e-4);
+            assert_eq!(v.from_unit(1.0), 3e-3);
+            assert_eq!(v.from_unit(-0.5), 1e-4);
             assert!((v.to_unit(v.from_unit(0.3)) - 0.3).abs() < 1e-12);
         }
         let log = VariableSpec {

@@ -1,0 +1,91 @@
+//! `flapopt optimize`: the wing design study of a problem's `[optimize]`.
+
+use std::io::Write;
+
+use clap::Args;
+
+use super::{CliError, Format, ProblemArgs};
+use crate::design::{RunChoice, WingDesign};
+use crate::io::opt_report::{optimize_text, write_optimize_outputs, OptimizeReport};
+use crate::io::output::{create_out_dir, to_json};
+use crate::io::OptRun;
+
+#[derive(Debug, Args)]
+pub struct OptimizeArgs {
+    #[command(flatten)]
+    pub problem: ProblemArgs,
+    /// Optimizer: nelder-mead, pso, surrogate or hybrid (default: the file's).
+    #[arg(long, value_name = "M")]
+    pub method: Option<String>,
+    /// Minimum mean lift L̄ in N; replaces the file's lift constraint.
+    #[arg(long, value_name = "N")]
+    pub min_lift: Option<f64>,
+    /// Maximum number of simulations.
+    #[arg(long, value_name = "N")]
+    pub budget: Option<usize>,
+    /// Random seed of the stochastic optimizers.
+    #[arg(long, value_name = "N")]
+    pub seed: Option<u64>,
+}
+
+pub(super) fn run(args: &OptimizeArgs, stdout: &mut dyn Write) -> Result<(), CliError> {
+    let problem = args.problem.load()?;
+    let in_problem = |error| CliError::Design {
+        origin: args.problem.origin(),
+        error,
+    };
+    let design = WingDesign::new(&problem, args.min_lift).map_err(in_problem)?;
+    let cli = RunChoice {
+        method: args.method.clone(),
+        budget: args.budget,
+        seed: args.seed,
+    };
+    let choice = RunChoice::resolve(problem.optimize.as_ref(), &cli).map_err(in_problem)?;
+    if let Some(dir) = &args.problem.out {
+        create_out_dir(dir)?;
+    }
+    let run = run_optimizer(&design, &choice)?;
+    let report = OptimizeReport::new(&design, &run, &choice, &problem, design.constraints());
+    let written = match &args.problem.out {
+        Some(dir) => write_optimize_outputs(dir, &design, &run, &report)?,
+        None => Vec::new(),
+    };
+    let text = match args.problem.format {
+        Format::Json => to_json(&report)?,
+        Format::Text => {
+            let mut text = optimize_text(&args.problem.origin(), &report);
+            for path in written {
+                text.push_str(&format!("  wrote {}\n", path.display()));
+            }
+            text
+        }
+    };
+    stdout.write_all(text.as_bytes())?;
+    Ok(())
+}
+
+/// TO WIRE: the one call into the optimizers, which are not in this tree yet.
+///
+/// With `optimize::{optimize, Settings, Method}` in place the body becomes:
+/// ```text
+/// let mut settings = Settings { start: design.start(), ..Settings::default() };
+/// if let Some(m) = &choice.method { settings.method = m.parse()?; }  // Method: FromStr
+/// if let Some(b) = choice.budget { settings.budget = b; }
+/// if let Some(s) = choice.seed { settings.seed = s; }
+/// let r = optimize(design, &settings, Some(&progress))?;            // OptError → CliError
+/// Ok(OptRun {
+///     method: <name of r.method as in --method>,
+///     evaluations: r.evaluations,
+///     stop_reason: r.stop_reason.to_string(),
+///     best: r.best,
+///     least_violation: r.least_violation,
+///     history: r.history.into_iter()
+///         .map(|rec| OptRecord { x: rec.x, outcome: rec.outcome })
+///         .collect(),
+/// })
+/// ```
+fn run_optimizer(_design: &WingDesign, _choice: &RunChoice) -> Result<OptRun, CliError> {
+    Err(CliError::Unavailable(
+        "the optimizers are not in this build yet; the problem and its [optimize] section are valid",
+    ))
+}

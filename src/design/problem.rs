@@ -1,0 +1,572 @@
+//! The wing design problem: maximise lift per power PL = L̄/P over the
+//! `[optimize.variables]`, subject to the lift (and optional) constraints,
+//! one [`simulate`] per evaluation.
+//!
+//! The optimizer sees normalised coordinates x ∈ [0, 1]ⁿ; each variable maps
+//! x linearly or logarithmically onto its [min, max].
+
+use std::collections::HashMap;
+use std::sync::Mutex;
+
+use serde::Serialize;
+
+use super::spec::{DesignVariable, OptimizeSpec, PowerMeasure, VariableSpec, METHODS};
+use crate::io::ProblemFile;
+use crate::optimize::{ConstrainedProblem, Evaluation};
+use crate::params::{Params, ThoraxModel};
+use crate::simulate::{simulate, SimResult, TimeSeries};
+
+/// Why a design problem could not be set up (one line).
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum DesignError {
+    #[error("{key} = {value}: {allowed}")]
+    Invalid {
+        key: String,
+        value: String,
+        allowed: String,
+    },
+    /// A missing section or a combination that cannot work.
+    #[error("{0}")]
+    Setup(String),
+}
+
+fn invalid(key: &str, value: impl ToString, allowed: impl ToString) -> DesignError {
+    DesignError::Invalid {
+        key: key.to_string(),
+        value: value.to_string(),
+        allowed: allowed.to_string(),
+    }
+}
+
+fn require_positive(key: &str, v: f64) -> Result<(), DesignError> {
+    if v.is_finite() && v > 0.0 {
+        Ok(())
+    } else {
+        Err(invalid(key, v, "must be finite and > 0"))
+    }
+}
+
+/// One inequality constraint g ≥ 0, normalised by its limit.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+#[serde(tag = "kind", content = "limit", rename_all = "snake_case")]
+pub enum Constraint {
+    /// L̄ ≥ limit: g = L̄/limit − 1.
+    MinLiftN(f64),
+    /// P ≥ limit (the power in PL): g = 1 − P/limit.
+    MaxPowerW(f64),
+    /// Pitch amplitude ≤ limit: g = 1 − α/limit.
+    MaxPitchAmplitudeDeg(f64),
+    /// Tip bending amplitude ≤ limit: g = 1 − ζ/limit.
+    MaxTipBendingDeg(f64),
+}
+
+impl Constraint {
+    /// The `[optimize]` key that sets it (and its history.csv column, `g_` + name).
+    pub fn name(&self) -> &'static str {
+        match self {
+            Constraint::MinLiftN(_) => "min_lift_n",
+            Constraint::MaxPowerW(_) => "max_power_w",
+            Constraint::MaxPitchAmplitudeDeg(_) => "max_pitch_amplitude_deg",
+            Constraint::MaxTipBendingDeg(_) => "max_tip_bending_deg",
+        }
+    }
+
+    pub fn limit(&self) -> f64 {
+        match *self {
+            Constraint::MinLiftN(l)
+            | Constraint::MaxPowerW(l)
+            | Constraint::MaxPitchAmplitudeDeg(l)
+            | Constraint::MaxTipBendingDeg(l) => l,
+        }
+    }
+
+    /// g(result) with `power` the power in PL.
+    pub fn value(&self, r: &SimResult, power: f64) -> f64 {
+        match *self {
+            Constraint::MinLiftN(l) => r.mean_lift_n / l - 1.0,
+            Constraint::MaxPowerW(l) => 1.0 - power / l,
+            Constraint::MaxPitchAmplitudeDeg(l) => 1.0 - r.amplitude_deg.alpha / l,
+            Constraint::MaxTipBendingDeg(l) => 1.0 - r.amplitude_deg.tip_bending / l,
+        }
+    }
+}
+
+/// Optimizer choices from the file, overridden by the command line.
+#[derive(Clone, Debug, Default, PartialEq, Serialize)]
+pub struct RunChoice {
+    /// One of [`METHODS`]; `None` for the optimizer's default.
+    pub method: Option<String>,
+    /// Simulation budget ≥ 1; `None` for the optimizer's default.
+    pub budget: Option<usize>,
+    pub seed: Option<u64>,
+}
+
+impl RunChoice {
+    /// `cli` values win over the file's; checks method and budget.
+    pub fn resolve(spec: Option<&OptimizeSpec>, cli: &RunChoice) -> Result<RunChoice, DesignError> {
+        let (method_key, method) = match &cli.method {
+            Some(m) => ("--method", Some(m.clone())),
+            None => ("optimize.method", spec.and_then(|s| s.method.clone())),
+        };
+        if let Some(m) = &method {
+            if !METHODS.contains(&m.as_str()) {
+                return Err(invalid(
+                    method_key,
+                    format!("\"{m}\""),
+                    format!("must be one of {}", METHODS.join(", ")),
+                ));
+            }
+        }
+        let (budget_key, budget) = match cli.budget {
+            Some(b) => ("--budget", Some(b)),
+            None => ("optimize.budget", spec.and_then(|s| s.budget)),
+        };
+        if budget == Some(0) {
+            return Err(invalid(budget_key, 0, "must be >= 1 (simulations)"));
+        }
+        Ok(RunChoice {
+            method,
+            budget,
+            seed: cli.seed.or(spec.and_then(|s| s.seed)),
+        })
+    }
+}
+
+/// The wing design problem over a base problem's parameters.
+#[derive(Debug)]
+pub struct WingDesign {
+    base: Params,
+    variables: Vec<(DesignVariable, VariableSpec)>,
+    power: PowerMeasure,
+    constraints: Vec<Constraint>,
+    /// Results by the bits of x (final cycles dropped), for the outputs.
+    results: Mutex<HashMap<Vec<u64>, SimResult>>,
+}
+
+impl WingDesign {
+    /// Check the `[optimize]` (and `[vehicle]`) sections of `problem`;
+    /// `min_lift_n` (from `--min-lift`) replaces the file's lift constraint.
+    pub fn new(problem: &ProblemFile, min_lift_n: Option<f64>) -> Result<Self, DesignError> {
+        let spec = problem.optimize.as_ref().ok_or_else(|| {
+            DesignError::Setup(
+                "the problem has no [optimize] section (see problems/hawkmoth_benchmark.toml)"
+                    .to_string(),
+            )
+        })?;
+        let base = problem.params.clone();
+        if spec.variables.is_empty() {
+            return Err(invalid(
+                "optimize.variables",
+                "{}",
+                "needs at least one of k_alpha_nm_per_rad, k_phi_nm_per_rad, amplitude_deg, frequency_hz",
+            ));
+        }
+        for (&var, v) in &spec.variables {
+            check_variable(&base, var, v)?;
+        }
+        let lift = match (min_lift_n, spec.min_lift_n, &problem.vehicle) {
+            (Some(l), _, _) => {
+                require_positive("--min-lift", l)?;
+                l
+            }
+            (None, Some(l), Some(_)) => {
+                return Err(invalid(
+                    "optimize.min_lift_n",
+                    l,
+                    "give either optimize.min_lift_n or a [vehicle] section, not both",
+                ))
+            }
+            (None, Some(l), None) => {
+                require_positive("optimize.min_lift_n", l)?;
+                l
+            }
+            (None, None, Some(v)) => {
+                require_positive("vehicle.mass_kg", v.mass_kg)?;
+                require_positive("vehicle.lift_margin", v.lift_margin)?;
+                if v.wings == 0 {
+                    return Err(invalid("vehicle.wings", 0, "must be >= 1"));
+                }
+                v.min_lift_n()
+            }
+            (None, None, None) => return Err(DesignError::Setup(
+                "no lift constraint: set optimize.min_lift_n, a [vehicle] section, or --min-lift"
+                    .to_string(),
+            )),
+        };
+        let mut constraints = vec![Constraint::MinLiftN(lift)];
+        for (key, limit, make) in [
+            (
+                "optimize.max_power_w",
+                spec.max_power_w,
+                Constraint::MaxPowerW as fn(f64) -> _,
+            ),
+            (
+                "optimize.max_pitch_amplitude_deg",
+                spec.max_pitch_amplitude_deg,
+                Constraint::MaxPitchAmplitudeDeg,
+            ),
+            (
+                "optimize.max_tip_bending_deg",
+                spec.max_tip_bending_deg,
+                Constraint::MaxTipBendingDeg,
+            ),
+        ] {
+            if let Some(l) = limit {
+                require_positive(key, l)?;
+                constraints.push(make(l));
+            }
+        }
+        Ok(WingDesign {
+            base,
+            variables: spec
+                .variables
+                .iter()
+                .map(|(&k, v)| (k, v.clone()))
+                .collect(),
+            power: spec.power,
+            constraints,
+            results: Mutex::new(HashMap::new()),
+        })
+    }
+
+    pub fn variables(&self) -> &[(DesignVariable, VariableSpec)] {
+        &self.variables
+    }
+
+    pub fn constraints(&self) -> &[Constraint] {
+        &self.constraints
+    }
+
+    pub fn power(&self) -> PowerMeasure {
+        self.power
+    }
+
+    /// Physical variable values at normalised `x`.
+    pub fn to_physical(&self, x: &[f64]) -> Vec<f64> {
+        self.variables
+            .iter()
+            .zip(x)
+            .map(|((_, v), &u)| v.from_unit(u))
+            .collect()
+    }
+
+    /// The base parameters with the variables set from normalised `x`.
+    pub fn params_at(&self, x: &[f64]) -> Params {
+        let mut p = self.base.clone();
+        for ((var, _), value) in self.variables.iter().zip(self.to_physical(x)) {
+            var.set(&mut p, value);
+        }
+        p
+    }
+
+    /// Normalised start point when any variable gives `start`; the others
+    /// start at the base problem's value (or mid-box when that lies outside).
+    pub fn start(&self) -> Option<Vec<f64>> {
+        self.variables
+            .iter()
+            .any(|(_, v)| v.start.is_some())
+            .then(|| {
+                self.variables
+                    .iter()
+                    .map(|(var, v)| {
+                        let u = v.to_unit(v.start.unwrap_or_else(|| var.get(&self.base)));
+                        if (0.0..=1.0).contains(&u) {
+                            u
+                        } else {
+                            0.5
+                        }
+                    })
+                    .collect()
+            })
+    }
+
+    /// The power in PL for `r`.
+    pub fn power_of(&self, r: &SimResult) -> f64 {
+        match self.power {
+            PowerMeasure::Net => r.mean_power_w,
+            PowerMeasure::Positive => r.mean_positive_power_w,
+        }
+    }
+
+    /// The simulation result of an evaluated point (without its final cycle).
+    pub fn result_at(&self, x: &[f64]) -> Option<SimResult> {
+        self.lock().get(&key(x)).cloned()
+    }
+
+    fn lock(&self) -> std::sync::MutexGuard<'_, HashMap<Vec<u64>, SimResult>> {
+        self.results.lock().unwrap_or_else(|e| e.into_inner())
+    }
+
+    /// Objective and constraints from one result, or why it is unusable.
+    pub fn assess(&self, r: &SimResult) -> Result<Evaluation, String> {
+        if !r.converged {
+            return Err(format!("no periodic state after {} cycles", r.cycles));
+        }
+        let power = self.power_of(r);
+        if !(power.is_finite() && power > 0.0) {
+            return Err(format!(
+                "mean power {power:e} W is not positive: PL undefined"
+            ));
+        }
+        let objective = r.mean_lift_n / power;
+        if !objective.is_finite() {
+            return Err(format!(
+                "non-finite lift per power (lift {:e} N)",
+                r.mean_lift_n
+            ));
+        }
+        Ok(Evaluation {
+            objective,
+            constraints: self.constraints.iter().map(|c| c.value(r, power)).collect(),
+        })
+    }
+}
+
+fn key(x: &[f64]) -> Vec<u64> {
+    x.iter().map(|v| v.to_bits()).collect()
+}
+
+/// Bounds, scale, start, and model validity at both ends of one variable.
+fn check_variable(base: &Params, var: DesignVariable, v: &VariableSpec) -> Result<(), DesignError> {
+    let at = |what: &str| format!("optimize.variables.{}.{what}", var.key());
+    if !v.min.is_finite() {
+        return Err(invalid(&at("min"), v.min, "must be finite"));
+    }
+    if !(v.max.is_finite() && v.max > v.min) {
+        return Err(invalid(
+            &at("max"),
+            v.max,
+            format!("must be finite and > min = {}", v.min),
+        ));
+    }
+    if v.scale == super::Scale::Log && v.min <= 0.0 {
+        return Err(invalid(
+            &at("min"),
+            v.min,
+            "must be > 0 for scale = \"log\"",
+        ));
+    }
+    if let Some(s) = v.start {
+        if !(v.min..=v.max).contains(&s) {
+            return Err(invalid(
+                &at("start"),
+                s,
+                format!("must lie in [min, max] = [{}, {}]", v.min, v.max),
+            ));
+        }
+    }
+    if var == DesignVariable::KPhi && base.thorax.model == ThoraxModel::Rigid {
+        return Err(DesignError::Setup(format!(
+            "optimize.variables.{}: needs thorax.model = \"compliant\" (the rigid thorax has no k_phi)",
+            var.key()
+        )));
+    }
+    for (what, value) in [("min", v.min), ("max", v.max)] {
+        let mut p = base.clone();
+        var.set(&mut p, value);
+        p.validate()
+            .map_err(|e| invalid(&at(what), value, format!("{} {}", e.field, e.allowed)))?;
+    }
+    Ok(())
+}
+
+impl ConstrainedProblem for WingDesign {
+    fn dimension(&self) -> usize {
+        self.variables.len()
+    }
+
+    fn bounds(&self) -> (Vec<f64>, Vec<f64>) {
+        (vec![0.0; self.dimension()], vec![1.0; self.dimension()])
+    }
+
+    fn num_constraints(&self) -> usize {
+        self.constraints.len()
+    }
+
+    fn evaluate(&self, x: &[f64]) -> Result<Evaluation, String> {
+        if x.len() != self.dimension() {
+            return Err(format!(
+                "expected {} variables, got {}",
+                self.dimension(),
+                x.len()
+            ));
+        }
+        let mut r = simulate(&self.params_at(x)).map_err(|e| e.to_string())?;
+        r.final_cycle = TimeSeries::default();
+        let evaluation = self.assess(&r);
+        self.lock().insert(key(x), r);
+        evaluation
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::io::problem::{BEETLE_VALIDATION, HAWKMOTH_BENCHMARK};
+    use crate::io::{parse_overrides, ProblemFile};
+
+    fn problem(text: &str, sets: &[&str]) -> ProblemFile {
+        ProblemFile::from_toml(text, "t", &parse_overrides(sets).unwrap()).unwrap()
+    }
+
+    fn design_err(sets: &[&str]) -> String {
+        WingDesign::new(&problem(HAWKMOTH_BENCHMARK, sets), None)
+            .unwrap_err()
+            .to_string()
+    }
+
+    #[test]
+    fn benchmark_design_maps_the_box() {
+        let d = WingDesign::new(&problem(HAWKMOTH_BENCHMARK, &[]), None).unwrap();
+        assert_eq!(d.dimension(), 3);
+        assert_eq!(d.num_constraints(), 1);
+        assert_eq!(d.constraints()[0], Constraint::MinLiftN(0.02));
+        let names: Vec<_> = d.variables().iter().map(|(v, _)| v.key()).collect();
+        assert_eq!(
+            names,
+            ["k_alpha_nm_per_rad", "k_phi_nm_per_rad", "amplitude_deg"]
+        );
+        let p = d.params_at(&[0.0, 1.0, 0.5]);
+        assert!((p.hinge.k_alpha_nm_per_rad - 1e-4).abs() < 1e-15);
+        assert!((p.thorax.k_phi_nm_per_rad - 0.3).abs() < 1e-12);
+        assert!((p.drive.amplitude_deg - 55.0).abs() < 1e-12);
+        assert_eq!(p.wing, d.base.wing);
+        assert!(d.start().is_none());
+    }
+
+    #[test]
+    fn start_fills_in_the_base_values() {
+        let d = WingDesign::new(
+            &problem(
+                HAWKMOTH_BENCHMARK,
+                &["optimize.variables.amplitude_deg.start=55"],
+            ),
+            None,
+        )
+        .unwrap();
+        let s = d.start().unwrap();
+        let phys = d.to_physical(&s);
+        assert!((phys[0] - 5e-4).abs() < 1e-12, "base k_alpha");
+        assert!((phys[1] - 3e-2).abs() < 1e-12, "base k_phi");
+        assert!((phys[2] - 55.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn bad_design_input_is_one_line() {
+        for (sets, needle) in [
+            (
+                vec!["optimize.variables.amplitude_deg.min=90"],
+                "optimize.variables.amplitude_deg.max = 80: must be finite and > min = 90",
+            ),
+            (
+                vec!["optimize.variables.k_alpha_nm_per_rad.min=0"],
+                "k_alpha_nm_per_rad.min = 0: must be > 0 for scale = \"log\"",
+            ),
+            (
+                vec!["optimize.variables.amplitude_deg.start=10"],
+                "amplitude_deg.start = 10: must lie in [min, max] = [30, 80]",
+            ),
+            (
+                vec!["optimize.variables.amplitude_deg.max=200"],
+                "amplitude_deg.max = 200: drive.amplitude_deg must lie in (0, 180]",
+            ),
+            (
+                vec!["thorax.model=rigid"],
+                "needs thorax.model = \"compliant\"",
+            ),
+            (
+                vec!["optimize.min_lift_n=0"],
+                "optimize.min_lift_n = 0: must be finite and > 0",
+            ),
+            (
+                vec!["vehicle.mass_kg=0.004"],
+                "give either optimize.min_lift_n or a [vehicle] section, not both",
+            ),
+            (vec!["optimize.max_power_w=-1"], "optimize.max_power_w = -1"),
+        ] {
+            let e = design_err(&sets);
+            assert!(e.contains(needle), "{sets:?}: {e}");
+            assert!(!e.contains('\n'));
+        }
+        let e = WingDesign::new(&problem(BEETLE_VALIDATION, &[]), None).unwrap_err();
+        assert!(e.to_string().contains("no [optimize] section"));
+    }
+
+    #[test]
+    fn lift_constraint_from_vehicle_or_cli() {
+        let mut p = problem(HAWKMOTH_BENCHMARK, &["vehicle.mass_kg=0.004"]);
+        if let Some(o) = p.optimize.as_mut() {
+            o.min_lift_n = None;
+        }
+        let d = WingDesign::new(&p, None).unwrap();
+        assert!((d.constraints()[0].limit() - 0.004 * 9.81 / 2.0).abs() < 1e-12);
+        let d = WingDesign::new(&p, Some(0.05)).unwrap();
+        assert_eq!(d.constraints()[0], Constraint::MinLiftN(0.05));
+        if let Some(o) = p.optimize.as_mut() {
+            o.max_tip_bending_deg = Some(5.0);
+        }
+        let e = WingDesign::new(&problem(HAWKMOTH_BENCHMARK, &[]), Some(-1.0)).unwrap_err();
+        assert!(e.to_string().contains("--min-lift = -1"));
+        assert_eq!(WingDesign::new(&p, None).unwrap().num_constraints(), 2);
+    }
+
+    #[test]
+    fn run_choice_checks_method_and_budget() {
+        let p = problem(HAWKMOTH_BENCHMARK, &[]);
+        let spec = p.optimize.as_ref();
+        let r = RunChoice::resolve(spec, &RunChoice::default()).unwrap();
+        assert_eq!(r.method.as_deref(), Some("surrogate"));
+        assert_eq!((r.budget, r.seed), (Some(60), Some(1)));
+        let cli = RunChoice {
+            method: Some("pso".into()),
+            budget: Some(10),
+            seed: Some(7),
+        };
+        assert_eq!(RunChoice::resolve(spec, &cli).unwrap(), cli);
+        let bad = RunChoice {
+            method: Some("gradient".into()),
+            ..RunChoice::default()
+        };
+        let e = RunChoice::resolve(spec, &bad).unwrap_err().to_string();
+        assert!(
+            e.contains("--method = \"gradient\": must be one of nelder-mead"),
+            "{e}"
+        );
+        let zero = RunChoice {
+            budget: Some(0),
+            ..RunChoice::default()
+        };
+        let e = RunChoice::resolve(spec, &zero).unwrap_err().to_string();
+        assert!(e.starts_with("--budget = 0"), "{e}");
+    }
+
+    #[test]
+    fn assessment_of_a_result() {
+        let d = WingDesign::new(&problem(HAWKMOTH_BENCHMARK, &[]), None).unwrap();
+        let mut r = crate::io::output::tests::sample_result();
+        let e = d.assess(&r).unwrap();
+        assert!((e.objective - 0.021 / 0.05).abs() < 1e-12);
+        assert!((e.constraints[0] - (0.021 / 0.02 - 1.0)).abs() < 1e-12);
+        assert!(e.is_feasible());
+        r.mean_power_w = 0.0;
+        assert!(d.assess(&r).unwrap_err().contains("not positive"));
+        r.converged = false;
+        assert!(d.assess(&r).unwrap_err().contains("no periodic state"));
+    }
+
+    #[test]
+    fn failed_simulation_is_an_infeasible_point() {
+        let d = WingDesign::new(
+            &problem(HAWKMOTH_BENCHMARK, &["numerics.max_cycles=1"]),
+            None,
+        )
+        .unwrap();
+        if let Err(reason) = d.evaluate(&[0.5, 0.5, 0.5]) {
+            assert!(!reason.is_empty());
+        }
+        assert!(d
+            .evaluate(&[0.5])
+            .unwrap_err()
+            .contains("expected 3 variables"));
+    }
+}

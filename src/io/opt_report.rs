@@ -1,0 +1,214 @@
+//! The report of a design run: `summary.json`, the text summary, and the
+//! writer of the whole output directory.
+
+use std::collections::BTreeMap;
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+
+use serde::Serialize;
+
+use super::history::write_history_csv;
+use super::opt_run::OptRun;
+use super::output::{create_out_dir, to_json, write_text, OutputError, VERSION};
+use super::plot::write_convergence_png;
+use super::ProblemFile;
+use crate::design::{Constraint, PowerMeasure, RunChoice, WingDesign};
+use crate::simulate::SimResult;
+
+/// One evaluated point, in physical units.
+#[derive(Debug, Serialize)]
+pub struct PointReport {
+    pub index: usize,
+    pub variables: BTreeMap<&'static str, f64>,
+    /// PL with the problem's power measure (absent when the simulation failed).
+    pub lift_per_power_n_per_w: Option<f64>,
+    /// Normalised constraint values g ≥ 0, by name.
+    pub constraints: BTreeMap<&'static str, f64>,
+    pub feasible: bool,
+    pub failure: Option<String>,
+    /// The simulation's cycle means at this point.
+    pub result: Option<SimResult>,
+}
+
+/// `summary.json` of a design run.
+#[derive(Debug, Serialize)]
+pub struct OptimizeReport<'a> {
+    pub method: &'a str,
+    pub evaluations: usize,
+    pub stop_reason: &'a str,
+    pub feasible_evaluations: usize,
+    pub failed_evaluations: usize,
+    pub power: PowerMeasure,
+    pub constraints: &'a [Constraint],
+    pub settings: &'a RunChoice,
+    pub best: Option<PointReport>,
+    pub least_violation: Option<PointReport>,
+    pub problem: &'a ProblemFile,
+    pub version: &'static str,
+}
+
+/// The report of entry `index` of `run`, if it exists.
+pub fn point_report(design: &WingDesign, run: &OptRun, index: usize) -> Option<PointReport> {
+    let rec = run.history.get(index)?;
+    let eval = rec.outcome.as_ref().ok();
+    Some(PointReport {
+        index,
+        variables: design
+            .variables()
+            .iter()
+            .map(|(v, _)| v.key())
+            .zip(design.to_physical(&rec.x))
+            .collect(),
+        lift_per_power_n_per_w: eval.map(|e| e.objective),
+        constraints: design
+            .constraints()
+            .iter()
+            .map(Constraint::name)
+            .zip(eval.map(|e| e.constraints.clone()).unwrap_or_default())
+            .collect(),
+        feasible: rec.is_feasible(),
+        failure: rec.outcome.as_ref().err().cloned(),
+        result: design.result_at(&rec.x),
+    })
+}
+
+impl<'a> OptimizeReport<'a> {
+    pub fn new(
+        design: &WingDesign,
+        run: &'a OptRun,
+        settings: &'a RunChoice,
+        problem: &'a ProblemFile,
+        constraints: &'a [Constraint],
+    ) -> Self {
+        OptimizeReport {
+            method: &run.method,
+            evaluations: run.evaluations,
+            stop_reason: &run.stop_reason,
+            feasible_evaluations: run.feasible_count(),
+            failed_evaluations: run.failed_count(),
+            power: design.power(),
+            constraints,
+            settings,
+            best: run.best.and_then(|i| point_report(design, run, i)),
+            least_violation: run
+                .least_violation
+                .and_then(|i| point_report(design, run, i)),
+            problem,
+            version: VERSION,
+        }
+    }
+}
+
+/// The human summary of a design run.
+pub fn optimize_text(origin: &str, report: &OptimizeReport<'_>) -> String {
+    let mut t = String::new();
+    // Writing into a String cannot fail.
+    let _ = writeln!(t, "flapopt {VERSION} optimize: {origin}");
+    let _ = writeln!(
+        t,
+        "  {} evaluations with {} ({} feasible, {} failed); stopped: {}",
+        report.evaluations,
+        report.method,
+        report.feasible_evaluations,
+        report.failed_evaluations,
+        report.stop_reason
+    );
+    let constraints: Vec<String> = report
+        .constraints
+        .iter()
+        .map(|c| format!("{} = {}", c.name(), c.limit()))
+        .collect();
+    let _ = writeln!(t, "  constraints: {}", constraints.join(", "));
+    let point = |t: &mut String, label: &str, p: &PointReport| {
+        let vars: Vec<String> = p
+            .variables
+            .iter()
+            .map(|(k, v)| format!("{k} = {v:.6e}"))
+            .collect();
+        let _ = writeln!(t, "  {label} (evaluation {}): {}", p.index, vars.join(", "));
+        if let Some(r) = &p.result {
+            let _ = writeln!(
+                t,
+                "    L̄ = {:.6e} N, P̄ = {:.6e} W, P̄₊ = {:.6e} W, PL = {:.6} N/W",
+                r.mean_lift_n,
+                r.mean_power_w,
+                r.mean_positive_power_w,
+                p.lift_per_power_n_per_w.unwrap_or(f64::NAN)
+            );
+        }
+        if let Some(f) = &p.failure {
+            let _ = writeln!(t, "    failed: {f}");
+        }
+    };
+    match (&report.best, &report.least_violation) {
+        (Some(b), _) => point(&mut t, "best feasible", b),
+        (None, Some(l)) => {
+            let _ = writeln!(t, "  no feasible point found");
+            point(&mut t, "least violation", l);
+        }
+        (None, None) => {
+            let _ = writeln!(t, "  no feasible point found");
+        }
+    }
+    t
+}
+
+/// Write `summary.json`, `history.csv` and `convergence.png` into `dir`.
+pub fn write_optimize_outputs(
+    dir: &Path,
+    design: &WingDesign,
+    run: &OptRun,
+    report: &OptimizeReport<'_>,
+) -> Result<Vec<PathBuf>, OutputError> {
+    create_out_dir(dir)?;
+    let summary = dir.join("summary.json");
+    write_text(&summary, &to_json(report)?)?;
+    let history = dir.join("history.csv");
+    write_history_csv(&history, design, run)?;
+    let plot = dir.join("convergence.png");
+    write_convergence_png(&plot, run)?;
+    Ok(vec![summary, history, plot])
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::io::opt_run::tests::sample_run;
+    use crate::io::problem::HAWKMOTH_BENCHMARK;
+
+    #[test]
+    fn writes_the_output_directory() {
+        let problem = ProblemFile::from_toml(HAWKMOTH_BENCHMARK, "t", &[]).unwrap();
+        let design = WingDesign::new(&problem, None).unwrap();
+        let run = sample_run();
+        let settings = RunChoice::default();
+        let report = OptimizeReport::new(&design, &run, &settings, &problem, design.constraints());
+        let dir = std::env::temp_dir().join(format!("flapopt-optout-{}", std::process::id()));
+        let files = write_optimize_outputs(&dir, &design, &run, &report).unwrap();
+        assert_eq!(files.len(), 3);
+
+        let summary: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(&files[0]).unwrap()).unwrap();
+        assert_eq!(summary["best"]["index"], 5);
+        assert_eq!(summary["best"]["variables"]["amplitude_deg"], 55.0);
+        assert_eq!(summary["feasible_evaluations"], 5);
+        assert_eq!(summary["constraints"][0]["kind"], "min_lift_n");
+        assert_eq!(summary["problem"]["optimize"]["budget"], 60);
+        assert_eq!(summary["version"], VERSION);
+
+        let csv = std::fs::read_to_string(&files[1]).unwrap();
+        let lines: Vec<&str> = csv.lines().collect();
+        assert_eq!(
+            lines[0],
+            "index,k_alpha_nm_per_rad,k_phi_nm_per_rad,amplitude_deg,mean_lift_n,mean_power_w,\
+             mean_positive_power_w,lift_per_power_n_per_w,g_min_lift_n,feasible,failure"
+        );
+        assert_eq!(lines.len(), 9);
+        assert!(lines[1].starts_with("0,0.0001,0.3"), "{}", lines[1]);
+        assert!(lines[5].ends_with(",false,\"Newton-Raphson failed at cycle 3, step 17\""));
+
+        let text = optimize_text("t", &report);
+        assert!(text.contains("best feasible (evaluation 5)"), "{text}");
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+}
