@@ -1,6 +1,7 @@
 //! The `flapopt` command line: argument definitions and the commands.
 
 mod optimize;
+pub mod progress;
 mod simulate;
 
 pub use optimize::OptimizeArgs;

@@ -44,7 +44,7 @@ pub(super) fn run(args: &OptimizeArgs, stdout: &mut dyn Write) -> Result<(), Cli
     if let Some(dir) = &args.problem.out {
         create_out_dir(dir)?;
     }
-    let run = run_optimizer(&design, &choice)?;
+    let run = run_optimizer(&design, &choice, args.problem.format == Format::Text)?;
     let report = OptimizeReport::new(&design, &run, &choice, &problem, design.constraints());
     let written = match &args.problem.out {
         Some(dir) => write_optimize_outputs(dir, &design, &run, &report)?,
@@ -72,7 +72,12 @@ pub(super) fn run(args: &OptimizeArgs, stdout: &mut dyn Write) -> Result<(), Cli
 /// if let Some(m) = &choice.method { settings.method = m.parse()?; }  // Method: FromStr
 /// if let Some(b) = choice.budget { settings.budget = b; }
 /// if let Some(s) = choice.seed { settings.seed = s; }
-/// let r = optimize(design, &settings, Some(&progress))?;            // OptError → CliError
+/// let progress = Progress::new(Some(settings.budget), show_progress);
+/// let on_record = |r: &Record| progress.record(
+///     r.outcome.as_ref().ok().filter(|e| e.is_feasible()).map(|e| e.objective));
+/// let r = optimize(design, &settings, Some(&on_record));
+/// progress.finish();
+/// let r = r?;                                        // needs a CliError variant for OptError
 /// Ok(OptRun {
 ///     method: <name of r.method as in --method>,
 ///     evaluations: r.evaluations,
@@ -84,7 +89,11 @@ pub(super) fn run(args: &OptimizeArgs, stdout: &mut dyn Write) -> Result<(), Cli
 ///         .collect(),
 /// })
 /// ```
-fn run_optimizer(_design: &WingDesign, _choice: &RunChoice) -> Result<OptRun, CliError> {
+fn run_optimizer(
+    _design: &WingDesign,
+    _choice: &RunChoice,
+    _show_progress: bool,
+) -> Result<OptRun, CliError> {
     Err(CliError::Unavailable(
         "the optimizers are not in this build yet; the problem and its [optimize] section are valid",
     ))

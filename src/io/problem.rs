@@ -359,6 +359,15 @@ mod tests {
     }
 
     #[test]
+    fn written_problem_reads_back() {
+        for text in [HAWKMOTH_BENCHMARK, BEETLE_VALIDATION] {
+            let p = ProblemFile::from_toml(text, "t", &[]).unwrap();
+            let again = ProblemFile::from_toml(&toml::to_string(&p).unwrap(), "t", &[]).unwrap();
+            assert_eq!(p, again);
+        }
+    }
+
+    #[test]
     fn every_section_has_a_key_list() {
         for s in top_level_keys() {
             assert!(section_keys(s).is_some_and(|k| !k.is_empty()), "{s}");

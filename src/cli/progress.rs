@@ -1,0 +1,67 @@
+//! The progress bar of `flapopt optimize` on stderr (hidden when stderr is
+//! not a terminal, and for `--format json`).
+
+use std::sync::Mutex;
+
+use indicatif::{ProgressBar, ProgressStyle};
+
+/// Counts evaluations and shows the best feasible PL so far.
+#[derive(Debug)]
+pub struct Progress {
+    bar: ProgressBar,
+    best: Mutex<Option<f64>>,
+}
+
+impl Progress {
+    /// A bar over `budget` evaluations (a spinner when unknown).
+    pub fn new(budget: Option<usize>, visible: bool) -> Self {
+        let bar = match (visible, budget) {
+            (false, _) => ProgressBar::hidden(),
+            (true, Some(n)) => ProgressBar::new(n as u64),
+            (true, None) => ProgressBar::new_spinner(),
+        };
+        if let Ok(style) = ProgressStyle::default_bar()
+            .template("{elapsed_precise} [{bar:30}] {pos}/{len} evaluations  {msg}")
+        {
+            bar.set_style(style.progress_chars("=> "));
+        }
+        Progress {
+            bar,
+            best: Mutex::new(None),
+        }
+    }
+
+    /// Count one evaluation; `feasible_objective` is its PL when feasible.
+    pub fn record(&self, feasible_objective: Option<f64>) {
+        if let Some(pl) = feasible_objective {
+            let mut best = self.best.lock().unwrap_or_else(|e| e.into_inner());
+            if best.is_none_or(|b| pl > b) {
+                *best = Some(pl);
+                self.bar
+                    .set_message(format!("best feasible PL {pl:.5} N/W"));
+            }
+        }
+        self.bar.inc(1);
+    }
+
+    /// Remove the bar before the report is printed.
+    pub fn finish(&self) {
+        self.bar.finish_and_clear();
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn hidden_progress_counts() {
+        let p = Progress::new(Some(3), false);
+        p.record(None);
+        p.record(Some(0.2));
+        p.record(Some(0.1));
+        assert_eq!(p.bar.position(), 3);
+        assert_eq!(*p.best.lock().unwrap(), Some(0.2));
+        p.finish();
+    }
+}
