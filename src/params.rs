@@ -242,7 +242,8 @@ impl Params {
                 "must lie in (0, 180]",
             ));
         }
-        if d.waveform == Waveform::SmoothedTriangle && !(d.triangle_k > 0.0 && d.triangle_k < 1.0) {
+        if d.waveform == Waveform::SmoothedTriangle && !(d.triangle_k > 0.0 && d.triangle_k < 1.0)
+        {
             return Err(ParamError::new(
                 "drive.triangle_k",
                 d.triangle_k,
@@ -252,12 +253,7 @@ impl Params {
         non_negative("air.density_kg_m3", self.air.density_kg_m3)?;
         let n = &self.numerics;
         at_least("numerics.strips", n.strips, 4, 100_000)?;
-        at_least(
-            "numerics.steps_per_cycle",
-            n.steps_per_cycle,
-            20,
-            10_000_000,
-        )?;
+        at_least("numerics.steps_per_cycle", n.steps_per_cycle, 20, 10_000_000)?;
         at_least("numerics.max_cycles", n.max_cycles, 1, 1_000_000)?;
         at_least("numerics.quadrature_points", n.quadrature_points, 2, 64)?;
         if !(n.periodic_tol.is_finite() && n.periodic_tol > 0.0 && n.periodic_tol < 1.0) {
