@@ -1,24 +1,8 @@
-//! Successful `flapopt simulate` runs. They need the physics in
-//! `simulate`; while it is the stub (which fails after 0 cycles) each test
-//! says so and returns.
+//! Successful `flapopt simulate` runs through the binary.
 
 mod common;
 
 use common::{flapopt, problem_path, scratch};
-use flapopt::SimError;
-
-/// True while `simulate` is still the placeholder.
-fn physics_is_stub() -> bool {
-    let problem = flapopt::io::ProblemFile::load(None, &[]).expect("default problem");
-    let stub = matches!(
-        flapopt::simulate(&problem.params),
-        Err(SimError::NotPeriodic { cycles: 0, .. })
-    );
-    if stub {
-        eprintln!("skipped: simulate is still the stub");
-    }
-    stub
-}
 
 fn json(args: &[&str]) -> serde_json::Value {
     let run = flapopt(args);
@@ -28,9 +12,6 @@ fn json(args: &[&str]) -> serde_json::Value {
 
 #[test]
 fn json_report_has_the_documented_keys() {
-    if physics_is_stub() {
-        return;
-    }
     let v = json(&["simulate", "--format", "json"]);
     for key in [
         "mean_lift_n",
@@ -56,9 +37,6 @@ fn json_report_has_the_documented_keys() {
 
 #[test]
 fn default_problem_equals_the_benchmark_file() {
-    if physics_is_stub() {
-        return;
-    }
     let embedded = json(&["simulate", "--format", "json"]);
     let file = json(&[
         "simulate",
@@ -71,9 +49,6 @@ fn default_problem_equals_the_benchmark_file() {
 
 #[test]
 fn set_changes_the_run() {
-    if physics_is_stub() {
-        return;
-    }
     let v = json(&[
         "simulate",
         "--set",
@@ -86,9 +61,6 @@ fn set_changes_the_run() {
 
 #[test]
 fn text_summary_and_out_dir() {
-    if physics_is_stub() {
-        return;
-    }
     let dir = scratch("simulate-out").join("run");
     let dir_s = dir.display().to_string();
     let run = flapopt(&[

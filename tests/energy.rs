@@ -24,13 +24,24 @@ fn free_vibration_conserves_energy() {
     let l = m.mass_matrix(&w).cholesky().unwrap().l();
     let li = l.try_inverse().unwrap();
     let k = m.stiffness(&DofVec::zeros());
-    let omega_min = (&li * k * li.transpose()).symmetric_eigenvalues().min().sqrt();
+    let omega_min = (&li * k * li.transpose())
+        .symmetric_eigenvalues()
+        .min()
+        .sqrt();
     let period = 2.0 * std::f64::consts::PI / omega_min;
     let steps_per_period = 800;
-    let nm = Newmark::new(period, steps_per_period, omega_min * omega_min, p.wing.span_m);
+    let nm = Newmark::new(
+        period,
+        steps_per_period,
+        omega_min * omega_min,
+        p.wing.span_m,
+    );
     let mut stats = Stats::default();
     let d = m.driver(0.0);
-    let mut s: State = nm.initial(&m, 0.0, &w, &DofVec::zeros(), &mut stats).unwrap().state;
+    let mut s: State = nm
+        .initial(&m, 0.0, &w, &DofVec::zeros(), &mut stats)
+        .unwrap()
+        .state;
     let energy = |s: &State| {
         let (t, v) = m.energy(&d, &s.w, &s.wd);
         t + v
@@ -44,7 +55,10 @@ fn free_vibration_conserves_energy() {
         worst = worst.max((energy(&s) / e0 - 1.0).abs());
         alpha_max = alpha_max.max(s.w[dof::ALPHA].abs());
     }
-    assert!(worst < 1e-3, "energy drift {worst:.2e} (slowest period {period:.2e} s)");
+    assert!(
+        worst < 1e-3,
+        "energy drift {worst:.2e} (slowest period {period:.2e} s)"
+    );
     // The motion is a real oscillation, not a wing at rest.
     assert!(alpha_max > 0.25, "{alpha_max}");
 }

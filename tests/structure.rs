@@ -42,7 +42,11 @@ fn mass_matrix_is_hessian_of_kinetic_energy() {
             };
             let fd = (t(1.0, 1.0) - t(1.0, -1.0) - t(-1.0, 1.0) + t(-1.0, -1.0)) / (4.0 * h * h);
             let scale = (mm[(i, i)] * mm[(j, j)]).sqrt();
-            assert!((fd - mm[(i, j)]).abs() < 1e-7 * scale, "M[{i},{j}] {} vs {fd}", mm[(i, j)]);
+            assert!(
+                (fd - mm[(i, j)]).abs() < 1e-7 * scale,
+                "M[{i},{j}] {} vs {fd}",
+                mm[(i, j)]
+            );
         }
     }
     assert!((mm - mm.transpose()).amax() < 1e-12 * mm.amax());
@@ -72,7 +76,12 @@ fn inertial_force_is_lagrange_of_kinetic_energy() {
     let lagrange = dpdt - dtdw;
     for i in 0..NDOF {
         let scale = f.inertial.amax();
-        assert!((f.inertial[i] - lagrange[i]).abs() < 1e-6 * scale, "row {i}: {} vs {}", f.inertial[i], lagrange[i]);
+        assert!(
+            (f.inertial[i] - lagrange[i]).abs() < 1e-6 * scale,
+            "row {i}: {} vs {}",
+            f.inertial[i],
+            lagrange[i]
+        );
     }
 }
 
@@ -89,7 +98,11 @@ fn strain_energy_gradient_matches_finite_differences() {
         a[i] += h;
         b[i] -= h;
         let fd = (m.plate.energy_at(&m.gauss, &a) - m.plate.energy_at(&m.gauss, &b)) / (2.0 * h);
-        assert!((fd - g[i]).abs() < 1e-6 * g[i].abs().max(1e-3 * g.amax()), "dU/dw[{i}] {} vs {fd}", g[i]);
+        assert!(
+            (fd - g[i]).abs() < 1e-6 * g[i].abs().max(1e-3 * g.amax()),
+            "dU/dw[{i}] {} vs {fd}",
+            g[i]
+        );
     }
     assert_eq!((g[dof::PHI_W], g[dof::ALPHA]), (0.0, 0.0));
 }

@@ -21,6 +21,10 @@ use crate::physics::model::Model;
 use crate::physics::{dof, DofVec, NDOF};
 use crate::simulate::Stats;
 
+/// Largest Anderson step beyond the plain iterate, in units of the current
+/// cycle-start mismatch.
+const MAX_EXTRAPOLATION: f64 = 10.0;
+
 /// Periodic-search settings.
 #[derive(Clone, Copy, Debug)]
 pub struct PeriodicSettings {
@@ -90,10 +94,24 @@ pub fn steady_state(model: &Model, set: &PeriodicSettings) -> Result<Periodic, P
     let mut x = scale.pack(&w, &wd);
     let mut anderson = Anderson::new(NDOF);
     let mut residual = f64::INFINITY;
+    // The end state of the last completed cycle: a state the wing really
+    // reaches, to fall back on when a mixed start state fails.
+    let mut reached: Option<DVector<f64>> = None;
     for cycle in 1..=set.max_cycles {
         let (w0, wd0) = scale.unpack(&x);
-        let c = run(model, &nm, set.steps_per_cycle, &w0, &wd0, &mut stats)
-            .map_err(|error| PeriodicError::Step { cycle, error })?;
+        let c = match run(model, &nm, set.steps_per_cycle, &w0, &wd0, &mut stats) {
+            Ok(c) => c,
+            Err(error) => match reached.take() {
+                // An extrapolated start failed: restart plainly from there.
+                Some(g) if set.acceleration == Acceleration::Anderson => {
+                    anderson = Anderson::new(NDOF);
+                    x = g;
+                    stats.cycles = cycle;
+                    continue;
+                }
+                _ => return Err(PeriodicError::Step { cycle, error }),
+            },
+        };
         stats.cycles = cycle;
         let g = scale.pack(&c.end.w, &c.end.wd);
         residual = (&g - &x).amax();
@@ -102,11 +120,21 @@ pub fn steady_state(model: &Model, set: &PeriodicSettings) -> Result<Periodic, P
             return Ok(Periodic { cycle: c, stats });
         }
         x = match set.acceleration {
-            Acceleration::None => g,
+            Acceleration::None => g.clone(),
             // One plain cycle first: from rest the map is far from linear.
-            Acceleration::Anderson if cycle == 1 => g,
-            Acceleration::Anderson => anderson.next(&x, &g),
+            Acceleration::Anderson if cycle == 1 => g.clone(),
+            Acceleration::Anderson => {
+                let next = anderson.next(&x, &g);
+                // Distrust extrapolations far beyond the current mismatch.
+                if (&next - &g).amax() > MAX_EXTRAPOLATION * residual {
+                    anderson = Anderson::new(NDOF);
+                    g.clone()
+                } else {
+                    next
+                }
+            }
         };
+        reached = Some(g);
     }
     Err(PeriodicError::NotPeriodic {
         cycles: set.max_cycles,
