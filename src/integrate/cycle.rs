@@ -84,8 +84,12 @@ pub fn run(
         .state;
     let mut series = TimeSeries::with_capacity(steps);
     let mut jac = None;
+    let mut prev = None;
     for k in 1..=steps {
-        let st = nm.step(model, &s, &mut jac, stats).map_err(err(k))?;
+        let st = nm
+            .step(model, &s, prev.as_ref(), &mut jac, stats)
+            .map_err(err(k))?;
+        prev = Some(s.wdd);
         series.push(model, &st);
         s = st.state;
     }

@@ -11,11 +11,36 @@
 use crate::physics::model::{Driver, Forces, Model};
 use crate::physics::{dof, DofMat, DofVec, NDOF};
 
-/// A factorised step Jacobian.
-pub type Lu = nalgebra::LU<f64, nalgebra::Const<NDOF>, nalgebra::Const<NDOF>>;
+type Lu = nalgebra::LU<f64, nalgebra::Const<NDOF>, nalgebra::Const<NDOF>>;
 
-/// Refresh the reused Jacobian when Newton contracts by less than this.
+/// The step Jacobian ∂f/∂ẅ₊ and its LU factors, carried from step to step.
+/// Between finite-difference refreshes it follows Broyden's rank-one update
+/// J ← J + (y − J s) sᵀ / sᵀs with s the Newton step and y the change of the
+/// residual (Broyden 1965), so it tracks the state at no extra evaluations.
+#[derive(Clone, Debug)]
+pub struct Jacobian {
+    m: DofMat,
+    lu: Lu,
+}
+
+impl Jacobian {
+    fn new(m: DofMat) -> Jacobian {
+        Jacobian { lu: m.lu(), m }
+    }
+
+    fn broyden(&mut self, s: &DofVec, y: &DofVec) {
+        let ss = s.norm_squared();
+        if ss > 0.0 && ss.is_finite() {
+            self.m += (y - self.m * s) * (s.transpose() / ss);
+            self.lu = self.m.lu();
+        }
+    }
+}
+
+/// Refresh a carried-over Jacobian when Newton contracts by less than this.
 pub const REFRESH_RATIO: f64 = 0.1;
+/// Refresh even a fresh Jacobian when Newton contracts by less than this.
+pub const STALL_RATIO: f64 = 0.5;
 use crate::simulate::Stats;
 
 /// The state at one instant.
@@ -86,7 +111,7 @@ impl Newmark {
     }
 
     /// Finite-difference Jacobian of the step residual with respect to ẅ
-    /// (w and ẇ follow ẅ through c_q, c_v), LU-factorised.
+    /// (w and ẇ follow ẅ through c_q, c_v).
     fn jacobian(
         &self,
         model: &Model,
@@ -95,7 +120,7 @@ impl Newmark {
         a: &DofVec,
         f0: &DofVec,
         stats: &mut Stats,
-    ) -> Lu {
+    ) -> Jacobian {
         let mut s = DofMat::zeros();
         for i in 0..NDOF {
             let scale = if i == dof::U {
@@ -115,7 +140,7 @@ impl Newmark {
         if model.is_rigid() {
             pin_first(&mut s);
         }
-        s.lu()
+        Jacobian::new(s)
     }
 
     /// Solve f(w, ẇ, ẅ) = 0 for ẅ with w = wp + c_q ẅ, ẇ = vp + c_v ẅ,
@@ -130,7 +155,7 @@ impl Newmark {
         (wp, vp): (&DofVec, &DofVec),
         (c_q, c_v): (f64, f64),
         guess: &DofVec,
-        jac: &mut Option<Lu>,
+        jac: &mut Option<Jacobian>,
         stats: &mut Stats,
     ) -> Result<(DofVec, DofVec, DofVec, Forces), StepError> {
         let at = |a: &DofVec| {
@@ -142,6 +167,7 @@ impl Newmark {
         let mut a = *guess;
         let mut prev = f64::INFINITY;
         let mut fresh = false;
+        let mut last: Option<(DofVec, DofVec)> = None; // (ẅ, residual) of the last iteration
         for it in 1..=self.max_iterations {
             let (w, wd, wdd) = at(&a);
             let f = model.forces(d, &w, &wd, &wdd);
@@ -151,21 +177,27 @@ impl Newmark {
             if rigid {
                 r[dof::PHI_W] = 0.0;
             }
-            if jac.is_none() {
-                *jac = Some(self.jacobian(model, d, &at, &a, &f.residual, stats));
-                fresh = true;
+            match (jac.as_mut(), last) {
+                (None, _) => {
+                    *jac = Some(self.jacobian(model, d, &at, &a, &f.residual, stats));
+                    fresh = true;
+                }
+                (Some(j), Some((a_old, r_old))) => {
+                    j.broyden(&(a - a_old), &(r - r_old));
+                    stats.factorizations += 1;
+                }
+                (Some(_), None) => {}
             }
-            let lu = jac.as_ref().ok_or(StepError::NonFinite)?;
+            let lu = &jac.as_ref().ok_or(StepError::NonFinite)?.lu;
             let delta = lu.solve(&(-r)).ok_or(StepError::NonFinite)?;
             let corr = self.scaled_norm(&delta);
             if !corr.is_finite() {
                 return Err(StepError::NonFinite);
             }
-            a += delta;
             if corr <= self.tol {
                 // Accept the corrected ẅ; the forces of the last evaluation
                 // differ from it by O(tol).
-                let (w1, wd1, wdd1) = at(&a);
+                let (w1, wd1, wdd1) = at(&(a + delta));
                 return Ok((w1, wd1, wdd1, f));
             }
             if it == self.max_iterations {
@@ -174,8 +206,13 @@ impl Newmark {
                     correction: corr,
                 });
             }
-            if !fresh && corr > REFRESH_RATIO * prev {
+            last = Some((a, r));
+            a += delta;
+            // Slow contraction: refresh the Jacobian by finite differences
+            // (a fresh one is kept unless Newton stalls).
+            if corr > if fresh { STALL_RATIO } else { REFRESH_RATIO } * prev {
                 *jac = None;
+                last = None;
             }
             prev = corr;
         }
@@ -214,11 +251,15 @@ impl Newmark {
     }
 
     /// One step from `s`.
+    ///
+    /// The Newton start is ẅ extrapolated linearly from the previous step's
+    /// `prev_wdd` when given (else ẅ of `s`); the reused Jacobian is `jac`.
     pub fn step(
         &self,
         model: &Model,
         s: &State,
-        jac: &mut Option<Lu>,
+        prev_wdd: Option<&DofVec>,
+        jac: &mut Option<Jacobian>,
         stats: &mut Stats,
     ) -> Result<Step, StepError> {
         let (dt, b, g) = (self.dt, self.beta, self.gamma);
@@ -226,12 +267,13 @@ impl Newmark {
         let d = model.driver(t);
         let wp = s.w + s.wd * dt + s.wdd * (dt * dt * (0.5 - b));
         let vp = s.wd + s.wdd * (dt * (1.0 - g));
+        let guess = prev_wdd.map_or(s.wdd, |p| s.wdd * 2.0 - p);
         let (w, wd, wdd, forces) = self.solve(
             model,
             &d,
             (&wp, &vp),
             (b * dt * dt, g * dt),
-            &s.wdd,
+            &guess,
             jac,
             stats,
         )?;
