@@ -1,0 +1,29 @@
+//! PSO, then the surrogate method (method `hybrid`).
+//!
+//! A swarm spends `hybrid_share` of the budget exploring the box globally;
+//! the surrogate method then starts from its best feasible point (or, if
+//! none, its least-violation point) with the remaining budget and an
+//! initial radius of a tenth of the default. Both phases share the one
+//! evaluator, so the swarm's points are memoised and feed the surrogate's
+//! interpolation models.
+
+use super::evaluator::{best_feasible, least_violation, Evaluator};
+use super::settings::{OptError, Settings, StopReason};
+use super::{pso, surrogate};
+
+pub(crate) fn run(eval: &Evaluator<'_>, settings: &Settings) -> Result<StopReason, OptError> {
+    let share = ((settings.budget as f64 * settings.hybrid_share) as usize).max(1);
+    pso::run(eval, settings, share)?;
+    if eval.exhausted() {
+        return Ok(StopReason::Budget);
+    }
+    let start = eval.with_history(|h| {
+        best_feasible(h)
+            .or_else(|| least_violation(h))
+            .map(|i| h[i].x.clone())
+    });
+    let bounds = eval.bounds().clone();
+    let start = start.unwrap_or_else(|| settings.start_point(&bounds));
+    let delta0 = 0.1 * settings.radius(&bounds);
+    surrogate::run_from(eval, settings, &start, delta0)
+}

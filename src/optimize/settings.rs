@@ -1,0 +1,322 @@
+//! Run settings, stop reasons and errors shared by every method.
+
+use std::fmt;
+use std::str::FromStr;
+
+use serde::{Deserialize, Serialize};
+use thiserror::Error;
+
+use super::problem::ConstrainedProblem;
+
+/// The optimisation method.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Method {
+    /// argmin's Nelder–Mead simplex on an exact-penalty merit, with restarts.
+    NelderMead,
+    /// argmin's particle swarm on the same merit, swarm evaluated in parallel.
+    Pso,
+    /// Derivative-free SQP trust-region method on quadratic models (COBYQA-like).
+    Surrogate,
+    /// A short particle swarm, then the surrogate method from its best point.
+    Hybrid,
+}
+
+impl Method {
+    /// Every method, in documentation order.
+    pub const ALL: [Method; 4] = [
+        Method::NelderMead,
+        Method::Pso,
+        Method::Surrogate,
+        Method::Hybrid,
+    ];
+
+    /// The kebab-case name used on the command line and in files.
+    pub fn name(self) -> &'static str {
+        match self {
+            Method::NelderMead => "nelder-mead",
+            Method::Pso => "pso",
+            Method::Surrogate => "surrogate",
+            Method::Hybrid => "hybrid",
+        }
+    }
+
+    fn valid_names() -> String {
+        Method::ALL
+            .iter()
+            .map(|m| format!("\"{}\"", m.name()))
+            .collect::<Vec<_>>()
+            .join(", ")
+    }
+}
+
+impl fmt::Display for Method {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+impl FromStr for Method {
+    type Err = OptError;
+
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        let t = s.trim();
+        Method::ALL
+            .into_iter()
+            .find(|m| m.name().eq_ignore_ascii_case(t))
+            .ok_or_else(|| OptError::UnknownMethod {
+                name: s.to_string(),
+                valid: Method::valid_names(),
+            })
+    }
+}
+
+/// Settings of one run. `Settings::default()` is a sensible start.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
+pub struct Settings {
+    pub method: Method,
+    /// Maximum number of real (non-memoised) evaluations; never exceeded.
+    pub budget: usize,
+    /// Seed of every random choice (PSO swarm); equal seeds give equal runs.
+    pub seed: u64,
+    /// Relative tolerance: Nelder–Mead's simplex spread of merit values and
+    /// the final trust-region radius `tol · max(uᵢ − lᵢ)` of the surrogate.
+    pub tol: f64,
+    /// Start point (default: the centre of the box); must lie in the box.
+    pub start: Option<Vec<f64>>,
+    /// Initial step (simplex size, trust-region radius); default
+    /// `min(1, 0.2 · min(uᵢ − lᵢ))`.
+    pub initial_radius: Option<f64>,
+    /// PSO swarm size; default `max(10, 5n)`.
+    pub swarm_size: Option<usize>,
+    /// Share of the budget the hybrid method spends on PSO, in (0, 1).
+    pub hybrid_share: f64,
+    /// Penalty weight μ of the fixed exact penalty used by Nelder–Mead and
+    /// PSO (the surrogate adapts its own μ from multiplier estimates).
+    pub penalty: f64,
+}
+
+impl Default for Settings {
+    fn default() -> Self {
+        Settings {
+            method: Method::Surrogate,
+            budget: 200,
+            seed: 0,
+            tol: 1e-6,
+            start: None,
+            initial_radius: None,
+            swarm_size: None,
+            hybrid_share: 0.3,
+            penalty: 1e3,
+        }
+    }
+}
+
+/// Why a run stopped.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum StopReason {
+    /// The evaluation budget (or PSO's iteration count derived from it) is spent.
+    Budget,
+    /// A step-size tolerance was reached (trust radius / simplex size).
+    Tolerance,
+    /// The method's own convergence test passed (stationary merit).
+    Converged,
+    /// No progress is possible (e.g. every restart failed to improve).
+    Stalled,
+}
+
+impl StopReason {
+    pub fn name(self) -> &'static str {
+        match self {
+            StopReason::Budget => "budget",
+            StopReason::Tolerance => "tolerance",
+            StopReason::Converged => "converged",
+            StopReason::Stalled => "stalled",
+        }
+    }
+}
+
+impl fmt::Display for StopReason {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+/// Errors of [`optimize`](super::optimize): bad settings or problem, or an
+/// internal solver error. Failed evaluations are not errors.
+#[derive(Debug, Error, Clone, PartialEq)]
+pub enum OptError {
+    #[error("unknown method \"{name}\"; valid methods are {valid}")]
+    UnknownMethod { name: String, valid: String },
+    #[error("the evaluation budget must be at least 1")]
+    ZeroBudget,
+    #[error("problem has dimension 0")]
+    ZeroDimension,
+    #[error("bounds have lengths {lower} and {upper}, expected {expected}")]
+    BoundsLength {
+        expected: usize,
+        lower: usize,
+        upper: usize,
+    },
+    #[error("bounds of variable {index} are invalid: lower {lower}, upper {upper} (need finite lower < upper)")]
+    InvalidBounds {
+        index: usize,
+        lower: f64,
+        upper: f64,
+    },
+    #[error("start point has length {got}, expected {expected}")]
+    StartLength { expected: usize, got: usize },
+    #[error("start point component {index} = {value} lies outside [{lower}, {upper}]")]
+    StartOutOfBounds {
+        index: usize,
+        value: f64,
+        lower: f64,
+        upper: f64,
+    },
+    #[error("invalid setting: {0}")]
+    InvalidSetting(String),
+    #[error("internal solver error: {0}")]
+    Solver(String),
+}
+
+/// Validated box of a problem.
+#[derive(Clone, Debug)]
+pub(crate) struct Bounds {
+    pub lower: Vec<f64>,
+    pub upper: Vec<f64>,
+}
+
+impl Bounds {
+    pub fn dim(&self) -> usize {
+        self.lower.len()
+    }
+
+    pub fn min_range(&self) -> f64 {
+        self.ranges().fold(f64::INFINITY, f64::min)
+    }
+
+    pub fn max_range(&self) -> f64 {
+        self.ranges().fold(0.0, f64::max)
+    }
+
+    fn ranges(&self) -> impl Iterator<Item = f64> + '_ {
+        self.lower.iter().zip(&self.upper).map(|(l, u)| u - l)
+    }
+
+    /// Projection onto the box (non-finite components go to the centre).
+    pub fn project(&self, x: &[f64]) -> Vec<f64> {
+        x.iter()
+            .zip(self.lower.iter().zip(&self.upper))
+            .map(|(&v, (&l, &u))| {
+                if v.is_finite() {
+                    v.clamp(l, u) + 0.0 // + 0.0 turns −0.0 into 0.0
+                } else {
+                    0.5 * (l + u)
+                }
+            })
+            .collect()
+    }
+
+    pub fn centre(&self) -> Vec<f64> {
+        self.lower
+            .iter()
+            .zip(&self.upper)
+            .map(|(l, u)| 0.5 * (l + u))
+            .collect()
+    }
+}
+
+impl Settings {
+    /// Checks the settings against the problem; returns the box.
+    pub(crate) fn validate(&self, problem: &dyn ConstrainedProblem) -> Result<Bounds, OptError> {
+        if self.budget == 0 {
+            return Err(OptError::ZeroBudget);
+        }
+        let n = problem.dimension();
+        if n == 0 {
+            return Err(OptError::ZeroDimension);
+        }
+        let (lower, upper) = problem.bounds();
+        if lower.len() != n || upper.len() != n {
+            return Err(OptError::BoundsLength {
+                expected: n,
+                lower: lower.len(),
+                upper: upper.len(),
+            });
+        }
+        for (index, (&l, &u)) in lower.iter().zip(&upper).enumerate() {
+            if !(l.is_finite() && u.is_finite() && l < u) {
+                return Err(OptError::InvalidBounds {
+                    index,
+                    lower: l,
+                    upper: u,
+                });
+            }
+        }
+        if let Some(start) = &self.start {
+            if start.len() != n {
+                return Err(OptError::StartLength {
+                    expected: n,
+                    got: start.len(),
+                });
+            }
+            for (index, &value) in start.iter().enumerate() {
+                // `!(a <= v <= b)` also rejects NaN.
+                if !(lower[index] <= value && value <= upper[index]) {
+                    return Err(OptError::StartOutOfBounds {
+                        index,
+                        value,
+                        lower: lower[index],
+                        upper: upper[index],
+                    });
+                }
+            }
+        }
+        if !(self.tol > 0.0 && self.tol.is_finite()) {
+            return Err(OptError::InvalidSetting(format!(
+                "tol must be positive and finite, got {}",
+                self.tol
+            )));
+        }
+        if let Some(r) = self.initial_radius {
+            if !(r > 0.0 && r.is_finite()) {
+                return Err(OptError::InvalidSetting(format!(
+                    "initial_radius must be positive and finite, got {r}"
+                )));
+            }
+        }
+        if self.swarm_size == Some(0) {
+            return Err(OptError::InvalidSetting("swarm_size must be ≥ 1".into()));
+        }
+        if !(self.hybrid_share > 0.0 && self.hybrid_share < 1.0) {
+            return Err(OptError::InvalidSetting(format!(
+                "hybrid_share must lie in (0, 1), got {}",
+                self.hybrid_share
+            )));
+        }
+        if !(self.penalty > 0.0 && self.penalty.is_finite()) {
+            return Err(OptError::InvalidSetting(format!(
+                "penalty must be positive and finite, got {}",
+                self.penalty
+            )));
+        }
+        Ok(Bounds { lower, upper })
+    }
+
+    /// Start point: the given one or the centre of the box.
+    pub(crate) fn start_point(&self, bounds: &Bounds) -> Vec<f64> {
+        match &self.start {
+            Some(s) => bounds.project(s),
+            None => bounds.centre(),
+        }
+    }
+
+    /// Initial step length (see [`Settings::initial_radius`]).
+    pub(crate) fn radius(&self, bounds: &Bounds) -> f64 {
+        self.initial_radius
+            .unwrap_or_else(|| (0.2 * bounds.min_range()).min(1.0))
+            .min(0.5 * bounds.min_range())
+    }
+}

@@ -1,0 +1,172 @@
+//! Hock–Schittkowski test problems as [`ConstrainedProblem`]s.
+//!
+//! From W. Hock & K. Schittkowski, *Test Examples for Nonlinear Programming
+//! Codes*, Lecture Notes in Economics and Mathematical Systems 187,
+//! Springer, 1981 (problem numbers as there). They are stated as
+//! minimise f(x) s.t. gᵢ(x) ≥ 0; here the objective is −f (to maximise).
+//! Where the original has no (or one-sided) bounds a stated box around the
+//! optimum is added, which leaves the optimum unchanged:
+//! HS24 0 ≤ x ≤ 10; HS29 −10 ≤ x ≤ 10; HS35 0 ≤ x ≤ 10. HS65's start
+//! (−5, 5, 0) is projected into its box, giving (−4.5, 4.5, 0).
+
+use super::problem::{ConstrainedProblem, Evaluation};
+
+/// One Hock–Schittkowski problem.
+#[derive(Clone, Debug)]
+pub struct HsProblem {
+    /// "HS18", …
+    pub name: &'static str,
+    pub lower: Vec<f64>,
+    pub upper: Vec<f64>,
+    /// Standard start point (projected into the box).
+    pub start: Vec<f64>,
+    /// Optimal value f* of the minimisation problem.
+    pub f_star: f64,
+    /// A minimiser x*.
+    pub x_star: Vec<f64>,
+    /// f(x) to minimise.
+    pub f: fn(&[f64]) -> f64,
+    /// g(x) ≥ 0.
+    pub g: fn(&[f64]) -> Vec<f64>,
+}
+
+impl HsProblem {
+    /// Relative error |f(x) − f*| / max(1, |f*|) … as used by the tests and
+    /// the benchmark: |f − f*| ≤ tol·|f*| (all f* here are nonzero).
+    pub fn solved(&self, objective: f64, tol: f64) -> bool {
+        (-objective - self.f_star).abs() <= tol * self.f_star.abs()
+    }
+}
+
+impl ConstrainedProblem for HsProblem {
+    fn dimension(&self) -> usize {
+        self.lower.len()
+    }
+
+    fn bounds(&self) -> (Vec<f64>, Vec<f64>) {
+        (self.lower.clone(), self.upper.clone())
+    }
+
+    fn num_constraints(&self) -> usize {
+        (self.g)(&self.x_star).len()
+    }
+
+    fn evaluate(&self, x: &[f64]) -> Result<Evaluation, String> {
+        Ok(Evaluation {
+            objective: -(self.f)(x),
+            constraints: (self.g)(x),
+        })
+    }
+}
+
+const SQRT3: f64 = 1.732_050_807_568_877_2;
+
+pub fn hs18() -> HsProblem {
+    HsProblem {
+        name: "HS18",
+        lower: vec![2.0, 0.0],
+        upper: vec![50.0, 50.0],
+        start: vec![2.0, 2.0],
+        f_star: 5.0,
+        x_star: vec![250f64.sqrt(), 2.5f64.sqrt()],
+        f: |x| 0.01 * x[0] * x[0] + x[1] * x[1],
+        g: |x| vec![x[0] * x[1] - 25.0, x[0] * x[0] + x[1] * x[1] - 25.0],
+    }
+}
+
+pub fn hs21() -> HsProblem {
+    HsProblem {
+        name: "HS21",
+        lower: vec![2.0, -50.0],
+        upper: vec![50.0, 50.0],
+        // (−1, −1) projected into the box.
+        start: vec![2.0, -1.0],
+        f_star: -99.96,
+        x_star: vec![2.0, 0.0],
+        f: |x| 0.01 * x[0] * x[0] + x[1] * x[1] - 100.0,
+        g: |x| vec![10.0 * x[0] - x[1] - 10.0],
+    }
+}
+
+pub fn hs24() -> HsProblem {
+    HsProblem {
+        name: "HS24",
+        lower: vec![0.0, 0.0],
+        upper: vec![10.0, 10.0],
+        start: vec![1.0, 0.5],
+        f_star: -1.0,
+        x_star: vec![3.0, SQRT3],
+        f: |x| ((x[0] - 3.0).powi(2) - 9.0) * x[1].powi(3) / (27.0 * SQRT3),
+        g: |x| {
+            vec![
+                x[0] / SQRT3 - x[1],
+                x[0] + SQRT3 * x[1],
+                6.0 - x[0] - SQRT3 * x[1],
+            ]
+        },
+    }
+}
+
+pub fn hs29() -> HsProblem {
+    HsProblem {
+        name: "HS29",
+        lower: vec![-10.0; 3],
+        upper: vec![10.0; 3],
+        start: vec![1.0, 1.0, 1.0],
+        f_star: -16.0 * std::f64::consts::SQRT_2,
+        x_star: vec![4.0, 2.0 * std::f64::consts::SQRT_2, 2.0],
+        f: |x| -x[0] * x[1] * x[2],
+        g: |x| vec![48.0 - x[0] * x[0] - 2.0 * x[1] * x[1] - 4.0 * x[2] * x[2]],
+    }
+}
+
+pub fn hs30() -> HsProblem {
+    HsProblem {
+        name: "HS30",
+        lower: vec![1.0, -10.0, -10.0],
+        upper: vec![10.0, 10.0, 10.0],
+        start: vec![1.0, 1.0, 1.0],
+        f_star: 1.0,
+        x_star: vec![1.0, 0.0, 0.0],
+        f: |x| x[0] * x[0] + x[1] * x[1] + x[2] * x[2],
+        g: |x| vec![x[0] * x[0] + x[1] * x[1] - 1.0],
+    }
+}
+
+pub fn hs35() -> HsProblem {
+    HsProblem {
+        name: "HS35",
+        lower: vec![0.0; 3],
+        upper: vec![10.0; 3],
+        start: vec![0.5, 0.5, 0.5],
+        f_star: 1.0 / 9.0,
+        x_star: vec![4.0 / 3.0, 7.0 / 9.0, 4.0 / 9.0],
+        f: |x| {
+            9.0 - 8.0 * x[0] - 6.0 * x[1] - 4.0 * x[2]
+                + 2.0 * x[0] * x[0]
+                + 2.0 * x[1] * x[1]
+                + x[2] * x[2]
+                + 2.0 * x[0] * x[1]
+                + 2.0 * x[0] * x[2]
+        },
+        g: |x| vec![3.0 - x[0] - x[1] - 2.0 * x[2]],
+    }
+}
+
+pub fn hs65() -> HsProblem {
+    HsProblem {
+        name: "HS65",
+        lower: vec![-4.5, -4.5, -5.0],
+        upper: vec![4.5, 4.5, 5.0],
+        start: vec![-4.5, 4.5, 0.0],
+        f_star: 0.953_528_856_7,
+        x_star: vec![3.650_461_821, 3.650_461_68, 4.620_417_050_7],
+        f: |x| (x[0] - x[1]).powi(2) + (x[0] + x[1] - 10.0).powi(2) / 9.0 + (x[2] - 5.0).powi(2),
+        g: |x| vec![48.0 - x[0] * x[0] - x[1] * x[1] - x[2] * x[2]],
+    }
+}
+
+/// All seven problems, in order.
+pub fn all() -> Vec<HsProblem> {
+    vec![hs18(), hs21(), hs24(), hs29(), hs30(), hs35(), hs65()]
+}
