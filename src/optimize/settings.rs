@@ -108,7 +108,7 @@ impl Default for Settings {
             initial_radius: None,
             swarm_size: None,
             hybrid_share: 0.3,
-            penalty: 1e3,
+            penalty: 10.0,
         }
     }
 }

@@ -29,7 +29,7 @@
 //! Byrd–Omojokun composite step is replaced by a single convex SOCP (the
 //! Lagrangian Hessian projected onto the PSD cone, as the trust region
 //! keeps steps bounded) with a Fletcher second-order correction from the
-//! quadratic constraint models and a small interior margin κΔ‖∇gᵢ‖ so that
+//! quadratic constraint models and a small interior margin κρ‖∇gᵢ‖ (κ = 10⁻³) so that
 //! iterates stay *exactly* feasible on curved constraints; the merit is the
 //! l1 (not l2) penalty; the iterate is the best merit point of the history.
 //! Failed evaluations are never interpolated: they count as rejected steps.
@@ -148,6 +148,12 @@ impl Run<'_, '_> {
             .map(|(i, _)| i)
     }
 
+    /// Interpolation set size 2n+1 (COBYQA's default; fuller sets fit
+    /// wild Hessians on the ill-poised sets that descent paths produce).
+    fn points_wanted(&self) -> usize {
+        2 * self.n + 1
+    }
+
     /// Box of d around `xk`.
     fn step_box(&self, xk: &DVector<f64>) -> (DVector<f64>, DVector<f64>) {
         let b = self.eval.bounds();
@@ -166,7 +172,11 @@ impl Run<'_, '_> {
             .map(|(i, p)| ((&p.x - &xk).norm(), i))
             .collect();
         order.sort_by(|a, b| a.0.total_cmp(&b.0));
-        let chosen: Vec<usize> = order.iter().take(2 * self.n + 1).map(|o| o.1).collect();
+        let chosen: Vec<usize> = order
+            .iter()
+            .take(self.points_wanted())
+            .map(|o| o.1)
+            .collect();
         let offsets = chosen.iter().map(|&i| &pts[i].x - &xk).collect();
         let set = Interpolation::new(offsets)?;
         let fvals: Vec<f64> = chosen.iter().map(|&i| -pts[i].f).collect();
@@ -216,7 +226,7 @@ impl Run<'_, '_> {
             .zip(&grads)
             .map(|(&c, a)| {
                 if c >= 0.0 {
-                    (KAPPA_MARGIN * delta * a.norm()).min(c.max(0.0) + KAPPA_MARGIN * delta)
+                    KAPPA_MARGIN * self.radius.rho * a.norm()
                 } else {
                     0.0
                 }

@@ -139,9 +139,10 @@ impl Interpolation {
         rhs.rows_mut(0, p).copy_from_slice(residual);
         let sol = &self.inverse * rhs;
         let mut h = prior;
-        let s2 = self.sigma * self.sigma;
+        // D = Σ λ_j ŝ_j ŝ_jᵀ / σ² = Σ λ_j s_j s_jᵀ / σ⁴.
+        let s4 = self.sigma.powi(4);
         for (j, s) in self.offsets.iter().enumerate() {
-            h += (sol[j] / s2) * (s * s.transpose());
+            h += (sol[j] / s4) * (s * s.transpose());
         }
         Quadratic {
             c: sol[p],

@@ -1,0 +1,426 @@
+//! The optimizers on Hock–Schittkowski problems (Hock & Schittkowski,
+//! *Test Examples for Nonlinear Programming Codes*, LNEMS 187, Springer
+//! 1981) and on the evaluator's contract: memoisation, failures, budget,
+//! infeasible problems, bad settings and reproducibility.
+
+use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::Mutex;
+
+use flapopt::optimize::test_problems::{all, HsProblem};
+use flapopt::optimize::{
+    optimize, ConstrainedProblem, Evaluation, Method, OptError, Record, Settings, StopReason,
+};
+
+/// Relative accuracy demanded in the objective.
+const TOL: f64 = 1e-4;
+
+/// Stated budget and settings per method.
+fn settings(method: Method, p: &HsProblem) -> Settings {
+    let (budget, swarm) = match method {
+        Method::NelderMead => (1500, None),
+        Method::Pso => (10_000, Some(40)),
+        Method::Surrogate => (80, None),
+        Method::Hybrid => (300, None),
+    };
+    Settings {
+        method,
+        budget,
+        seed: 1,
+        tol: 1e-10,
+        start: Some(p.start.clone()),
+        swarm_size: swarm,
+        ..Settings::default()
+    }
+}
+
+fn check_method(method: Method) {
+    for p in all() {
+        let s = settings(method, &p);
+        let r = optimize(&p, &s, None).expect("valid settings");
+        assert!(r.evaluations <= s.budget);
+        assert_eq!(r.evaluations, r.history.len());
+        let best = r
+            .best_record()
+            .unwrap_or_else(|| panic!("{method} on {}: no feasible point", p.name));
+        let f = -best.objective().expect("feasible record has a value");
+        assert!(
+            p.solved(-f, TOL),
+            "{method} on {}: f = {f}, f* = {}, rel err {:.2e} after {} evals ({})",
+            p.name,
+            p.f_star,
+            (f - p.f_star).abs() / p.f_star.abs(),
+            r.evaluations,
+            r.stop_reason
+        );
+        assert!(best.is_feasible());
+    }
+}
+
+#[test]
+fn nelder_mead_solves_hs() {
+    check_method(Method::NelderMead);
+}
+
+#[test]
+fn pso_solves_hs() {
+    check_method(Method::Pso);
+}
+
+#[test]
+fn surrogate_solves_hs() {
+    check_method(Method::Surrogate);
+}
+
+#[test]
+fn hybrid_solves_hs() {
+    check_method(Method::Hybrid);
+}
+
+#[test]
+fn reference_optima_are_consistent() {
+    for p in all() {
+        let e = p.evaluate(&p.x_star).expect("evaluates");
+        assert!(
+            (-e.objective - p.f_star).abs() <= 1e-6 * p.f_star.abs(),
+            "{}",
+            p.name
+        );
+        assert!(
+            e.violation() <= 1e-6,
+            "{}: x* violates by {}",
+            p.name,
+            e.violation()
+        );
+        let (l, u) = p.bounds();
+        assert!(p
+            .start
+            .iter()
+            .zip(l.iter().zip(&u))
+            .all(|(x, (l, u))| l <= x && x <= u));
+    }
+}
+
+/// Counts calls and remembers the points, to check memoisation.
+struct Counting {
+    inner: HsProblem,
+    calls: AtomicUsize,
+    seen: Mutex<Vec<Vec<u64>>>,
+}
+
+impl ConstrainedProblem for Counting {
+    fn dimension(&self) -> usize {
+        self.inner.dimension()
+    }
+    fn bounds(&self) -> (Vec<f64>, Vec<f64>) {
+        self.inner.bounds()
+    }
+    fn num_constraints(&self) -> usize {
+        self.inner.num_constraints()
+    }
+    fn evaluate(&self, x: &[f64]) -> Result<Evaluation, String> {
+        self.calls.fetch_add(1, Ordering::SeqCst);
+        if let Ok(mut seen) = self.seen.lock() {
+            seen.push(x.iter().map(|v| v.to_bits()).collect());
+        }
+        self.inner.evaluate(x)
+    }
+}
+
+#[test]
+fn evaluations_are_memoised_and_observed() {
+    for method in Method::ALL {
+        let p = Counting {
+            inner: test_problems_hs35(),
+            calls: AtomicUsize::new(0),
+            seen: Mutex::new(Vec::new()),
+        };
+        let observed = AtomicUsize::new(0);
+        let observer = |_: &Record| {
+            observed.fetch_add(1, Ordering::SeqCst);
+        };
+        let s = Settings {
+            method,
+            budget: 300,
+            start: Some(vec![0.5; 3]),
+            ..Settings::default()
+        };
+        let r = optimize(&p, &s, Some(&observer)).expect("runs");
+        let calls = p.calls.load(Ordering::SeqCst);
+        assert_eq!(calls, r.evaluations, "{method}");
+        assert_eq!(observed.load(Ordering::SeqCst), r.evaluations, "{method}");
+        let mut seen = p.seen.into_inner().expect("lock");
+        let n = seen.len();
+        seen.sort();
+        seen.dedup();
+        assert_eq!(seen.len(), n, "{method}: a point was evaluated twice");
+    }
+}
+
+fn test_problems_hs35() -> HsProblem {
+    flapopt::optimize::test_problems::hs35()
+}
+
+/// HS35, but the evaluation fails (Err) for x₁ + x₂ > 2.5 and panics for
+/// x₃ > 8.
+struct Failing(HsProblem);
+
+impl ConstrainedProblem for Failing {
+    fn dimension(&self) -> usize {
+        3
+    }
+    fn bounds(&self) -> (Vec<f64>, Vec<f64>) {
+        self.0.bounds()
+    }
+    fn num_constraints(&self) -> usize {
+        1
+    }
+    fn evaluate(&self, x: &[f64]) -> Result<Evaluation, String> {
+        if x[2] > 8.0 {
+            panic!("simulated crash");
+        }
+        if x[0] + x[1] > 2.5 {
+            return Err("no periodic state".into());
+        }
+        self.0.evaluate(x)
+    }
+}
+
+#[test]
+fn failures_are_recorded_not_panics() {
+    for method in Method::ALL {
+        let p = Failing(test_problems_hs35());
+        let s = Settings {
+            method,
+            budget: 400,
+            seed: 3,
+            start: Some(vec![0.5; 3]),
+            ..Settings::default()
+        };
+        let r = optimize(&p, &s, None).expect("runs despite failures");
+        let failures: Vec<&Record> = r.history.iter().filter(|h| h.outcome.is_err()).collect();
+        if method == Method::Pso || method == Method::Hybrid {
+            assert!(
+                !failures.is_empty(),
+                "{method}: swarm should hit the failing region"
+            );
+        }
+        for f in &failures {
+            let reason = f.outcome.as_ref().expect_err("failure");
+            assert!(reason == "no periodic state" || reason == "evaluation panicked");
+            assert!(!f.is_feasible());
+        }
+        let best = r.best_record().expect("a feasible point");
+        assert!(best.outcome.is_ok());
+        // The optimum (4/3, 7/9, 4/9) lies in the working region.
+        if method != Method::Pso {
+            let f = -best.objective().expect("value");
+            assert!((f - 1.0 / 9.0).abs() < 1e-3, "{method}: f = {f}");
+        }
+    }
+}
+
+#[test]
+fn budget_is_respected_exactly() {
+    for method in Method::ALL {
+        for budget in [1, 2, 7, 33] {
+            let p = flapopt::optimize::test_problems::hs65();
+            let s = Settings {
+                method,
+                budget,
+                start: Some(p.start.clone()),
+                ..Settings::default()
+            };
+            let r = optimize(&p, &s, None).expect("runs");
+            assert!(
+                r.evaluations <= budget,
+                "{method} used {} > {budget}",
+                r.evaluations
+            );
+            if method != Method::Pso {
+                // Only PSO may leave budget unused (whole swarms only).
+                assert_eq!(r.evaluations, budget, "{method}");
+                assert_eq!(r.stop_reason, StopReason::Budget, "{method}");
+            }
+        }
+    }
+}
+
+/// x₁ + x₂ ≥ 3 and x₁ + x₂ ≤ 1 on [0, 1]²: no feasible point.
+struct Infeasible;
+
+impl ConstrainedProblem for Infeasible {
+    fn dimension(&self) -> usize {
+        2
+    }
+    fn bounds(&self) -> (Vec<f64>, Vec<f64>) {
+        (vec![0.0; 2], vec![1.0; 2])
+    }
+    fn num_constraints(&self) -> usize {
+        2
+    }
+    fn evaluate(&self, x: &[f64]) -> Result<Evaluation, String> {
+        Ok(Evaluation {
+            objective: x[0] - x[1],
+            constraints: vec![x[0] + x[1] - 3.0, 1.0 - x[0] - x[1] + 0.0 * x[0]],
+        })
+    }
+}
+
+#[test]
+fn infeasible_problem_reports_least_violation() {
+    for method in Method::ALL {
+        let s = Settings {
+            method,
+            budget: 200,
+            ..Settings::default()
+        };
+        let r = optimize(&Infeasible, &s, None).expect("runs");
+        assert!(r.best.is_none(), "{method}");
+        let lv = r.least_violation_record().expect("some successful point");
+        // The least max-violation is 1 (x₁ + x₂ = 2 → both violated by 1,
+        // or at x₁ + x₂ = 1 the first by 2); it is ≥ 1 everywhere.
+        assert!(lv.violation() >= 1.0 - 1e-12, "{method}");
+        let min = r
+            .history
+            .iter()
+            .map(Record::violation)
+            .fold(f64::INFINITY, f64::min);
+        assert_eq!(lv.violation(), min, "{method}");
+    }
+}
+
+/// A problem with arbitrary bounds, to test validation.
+struct Boxed(Vec<f64>, Vec<f64>);
+
+impl ConstrainedProblem for Boxed {
+    fn dimension(&self) -> usize {
+        2
+    }
+    fn bounds(&self) -> (Vec<f64>, Vec<f64>) {
+        (self.0.clone(), self.1.clone())
+    }
+    fn num_constraints(&self) -> usize {
+        0
+    }
+    fn evaluate(&self, x: &[f64]) -> Result<Evaluation, String> {
+        Ok(Evaluation {
+            objective: -x[0] * x[0] - x[1] * x[1],
+            constraints: vec![],
+        })
+    }
+}
+
+#[test]
+fn bad_settings_are_errors() {
+    let good = Boxed(vec![-1.0; 2], vec![1.0; 2]);
+    let run = |p: &Boxed, s: Settings| optimize(p, &s, None).map(|_| ());
+    let base = Settings::default();
+    assert_eq!(
+        run(
+            &good,
+            Settings {
+                budget: 0,
+                ..base.clone()
+            }
+        ),
+        Err(OptError::ZeroBudget)
+    );
+    assert!(matches!(
+        run(
+            &good,
+            Settings {
+                start: Some(vec![0.0; 3]),
+                ..base.clone()
+            }
+        ),
+        Err(OptError::StartLength {
+            expected: 2,
+            got: 3
+        })
+    ));
+    assert!(matches!(
+        run(
+            &good,
+            Settings {
+                start: Some(vec![0.0, 2.0]),
+                ..base.clone()
+            }
+        ),
+        Err(OptError::StartOutOfBounds { index: 1, .. })
+    ));
+    assert!(matches!(
+        run(
+            &good,
+            Settings {
+                start: Some(vec![f64::NAN, 0.0]),
+                ..base.clone()
+            }
+        ),
+        Err(OptError::StartOutOfBounds { index: 0, .. })
+    ));
+    assert!(matches!(
+        run(&Boxed(vec![0.0, 1.0], vec![1.0, 1.0]), base.clone()),
+        Err(OptError::InvalidBounds { index: 1, .. })
+    ));
+    assert!(matches!(
+        run(
+            &Boxed(vec![f64::NEG_INFINITY, 0.0], vec![1.0, 1.0]),
+            base.clone()
+        ),
+        Err(OptError::InvalidBounds { index: 0, .. })
+    ));
+    assert!(matches!(
+        run(&Boxed(vec![0.0], vec![1.0, 1.0]), base.clone()),
+        Err(OptError::BoundsLength { .. })
+    ));
+    assert!(matches!(
+        run(
+            &good,
+            Settings {
+                tol: 0.0,
+                ..base.clone()
+            }
+        ),
+        Err(OptError::InvalidSetting(_))
+    ));
+    // Unconstrained problems are fine.
+    assert!(run(&good, base).is_ok());
+}
+
+#[test]
+fn method_names_round_trip() {
+    for m in Method::ALL {
+        assert_eq!(m.to_string().parse::<Method>(), Ok(m));
+        let json = serde_json::to_string(&m).expect("serialises");
+        assert_eq!(json, format!("\"{m}\""));
+        assert_eq!(serde_json::from_str::<Method>(&json).expect("parses"), m);
+    }
+    let err = "newton".parse::<Method>().expect_err("unknown");
+    let text = err.to_string();
+    for m in Method::ALL {
+        assert!(text.contains(m.name()), "{text}");
+    }
+    assert_eq!(StopReason::Budget.to_string(), "budget");
+    assert_eq!(
+        serde_json::to_string(&StopReason::Tolerance).expect("serialises"),
+        "\"tolerance\""
+    );
+}
+
+#[test]
+fn pso_is_reproducible_with_a_seed() {
+    let p = flapopt::optimize::test_problems::hs29();
+    let run = |seed| {
+        let s = Settings {
+            method: Method::Pso,
+            budget: 600,
+            seed,
+            ..Settings::default()
+        };
+        optimize(&p, &s, None).expect("runs")
+    };
+    let (a, b, c) = (run(7), run(7), run(8));
+    assert_eq!(a.history, b.history);
+    assert_eq!(a.best, b.best);
+    assert_ne!(a.history, c.history);
+}
