@@ -9,24 +9,14 @@ use std::cell::RefCell;
 use std::fmt::Write as _;
 
 use cobyla::{minimize, RhoBeg, StopTols};
-use flapopt::optimize::test_problems::{all, HsProblem};
-use flapopt::optimize::{optimize, Method, Settings};
+use flapopt::optimize::test_problems::{all, reference_settings, HsProblem};
+use flapopt::optimize::{optimize, Method};
 
 /// A constraint for the `cobyla` crate.
 type Constraint<'a> = Box<dyn Fn(&[f64], &mut ()) -> f64 + 'a>;
 
 /// Relative accuracy in the objective.
 const TOL: f64 = 1e-4;
-
-/// Budget per method (also the per-method budget of the test suite).
-fn budget(method: Method) -> usize {
-    match method {
-        Method::NelderMead => 2000,
-        Method::Pso => 4000,
-        Method::Surrogate => 150,
-        Method::Hybrid => 300,
-    }
-}
 
 /// SciPy COBYQA figures (evaluations to 1e-4 relative), from the brief.
 fn cobyqa(name: &str) -> usize {
@@ -51,14 +41,7 @@ fn first_hit<'a>(p: &HsProblem, evals: impl Iterator<Item = (f64, bool)> + 'a) -
 }
 
 fn ours(p: &HsProblem, method: Method) -> (Option<usize>, usize, String) {
-    let settings = Settings {
-        method,
-        budget: budget(method),
-        seed: 1,
-        tol: 1e-8,
-        start: Some(p.start.clone()),
-        ..Settings::default()
-    };
+    let settings = reference_settings(method, p);
     match optimize(p, &settings, None) {
         Ok(r) => {
             let hit = first_hit(
@@ -124,11 +107,12 @@ fn main() {
     );
     let _ = writeln!(
         table,
-        "Budgets: nelder-mead {}, pso {}, surrogate {}, hybrid {}; cobyla crate 2000 (rhobeg 0.5). Start points and boxes: `flapopt::optimize::test_problems`. PSO seed 1.\n",
-        budget(Method::NelderMead),
-        budget(Method::Pso),
-        budget(Method::Surrogate),
-        budget(Method::Hybrid)
+        "Budgets (as in `tests/optimize_hs.rs`): {}; cobyla crate 2000 (rhobeg 0.5). Start points, boxes and settings: `flapopt::optimize::test_problems` (`reference_settings`).\n",
+        Method::ALL
+            .iter()
+            .map(|&m| format!("{m} {}", reference_settings(m, &all()[0]).budget))
+            .collect::<Vec<_>>()
+            .join(", ")
     );
     let _ = writeln!(
         table,

@@ -6,7 +6,7 @@
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::Mutex;
 
-use flapopt::optimize::test_problems::{all, HsProblem};
+use flapopt::optimize::test_problems::{all, reference_settings, HsProblem};
 use flapopt::optimize::{
     optimize, ConstrainedProblem, Evaluation, Method, OptError, Record, Settings, StopReason,
 };
@@ -14,28 +14,9 @@ use flapopt::optimize::{
 /// Relative accuracy demanded in the objective.
 const TOL: f64 = 1e-4;
 
-/// Stated budget and settings per method.
-fn settings(method: Method, p: &HsProblem) -> Settings {
-    let (budget, swarm) = match method {
-        Method::NelderMead => (1500, None),
-        Method::Pso => (10_000, Some(40)),
-        Method::Surrogate => (80, None),
-        Method::Hybrid => (300, None),
-    };
-    Settings {
-        method,
-        budget,
-        seed: 1,
-        tol: 1e-10,
-        start: Some(p.start.clone()),
-        swarm_size: swarm,
-        ..Settings::default()
-    }
-}
-
 fn check_method(method: Method) {
     for p in all() {
-        let s = settings(method, &p);
+        let s = reference_settings(method, &p);
         let r = optimize(&p, &s, None).expect("valid settings");
         assert!(r.evaluations <= s.budget);
         assert_eq!(r.evaluations, r.history.len());

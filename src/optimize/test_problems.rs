@@ -10,6 +10,7 @@
 //! (−5, 5, 0) is projected into its box, giving (−4.5, 4.5, 0).
 
 use super::problem::{ConstrainedProblem, Evaluation};
+use super::settings::{Method, Settings};
 
 /// One Hock–Schittkowski problem.
 #[derive(Clone, Debug)]
@@ -56,6 +57,27 @@ impl ConstrainedProblem for HsProblem {
             objective: -(self.f)(x),
             constraints: (self.g)(x),
         })
+    }
+}
+
+/// The stated budget and settings per method used by the test suite and
+/// the benchmark on these problems (standard start, seed 1; PSO with a
+/// swarm of 40).
+pub fn reference_settings(method: Method, p: &HsProblem) -> Settings {
+    let (budget, swarm) = match method {
+        Method::NelderMead => (1500, None),
+        Method::Pso => (10_000, Some(40)),
+        Method::Surrogate => (80, None),
+        Method::Hybrid => (120, None),
+    };
+    Settings {
+        method,
+        budget,
+        seed: 1,
+        tol: 1e-10,
+        start: Some(p.start.clone()),
+        swarm_size: swarm,
+        ..Settings::default()
     }
 }
 

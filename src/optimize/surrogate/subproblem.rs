@@ -161,8 +161,9 @@ impl Subproblem<'_> {
         )
     }
 
-    /// Least l1 linearised violation t* within the trust region.
-    fn restoration(&self) -> Option<Vec<f64>> {
+    /// Least l1 linearised violation t* within the trust region, and the
+    /// restoring step.
+    fn restoration(&self) -> Option<(Vec<f64>, Vec<f64>)> {
         let (n, m) = (self.n(), self.m());
         let (a0, b0) = self.rows(m, self.values);
         // Insert m rows −t ≤ 0 after the constraint rows; add −t to them.
@@ -189,7 +190,9 @@ impl Subproblem<'_> {
             2 * m + 2 * n,
             n + 1,
         ) {
-            Outcome::Solved(x, _) => Some(x[n..].iter().map(|t| t.max(0.0)).collect()),
+            Outcome::Solved(x, _) => {
+                Some((x[n..].iter().map(|t| t.max(0.0)).collect(), x[..n].to_vec()))
+            }
             _ => None,
         }
     }
@@ -206,16 +209,17 @@ impl Subproblem<'_> {
             Outcome::Solved(x, z) => Some(step(x, z, false)),
             Outcome::Failed => None,
             Outcome::Infeasible => {
-                let t = self.restoration()?;
-                // Relax by t* and the margins, plus a hair for the solver.
+                let (t, d) = self.restoration()?;
+                // Relax by t* and the margins, plus slack for the solver's
+                // tolerances; fall back to the pure restoration step.
                 let relax: Vec<f64> = t
                     .iter()
-                    .zip(self.margins)
-                    .map(|(t, b)| t * (1.0 + 1e-9) + b + 1e-12)
+                    .zip(self.margins.iter().zip(self.values))
+                    .map(|(t, (b, c))| t * (1.0 + 1e-6) + b + 1e-7 * (1.0 + c.abs()))
                     .collect();
                 match self.qp(&relax) {
                     Outcome::Solved(x, z) => Some(step(x, z, true)),
-                    _ => None,
+                    _ => Some(step(d, vec![0.0; m], true)),
                 }
             }
         }
