@@ -405,3 +405,47 @@ fn pso_is_reproducible_with_a_seed() {
     assert_eq!(a.best, b.best);
     assert_ne!(a.history, c.history);
 }
+
+#[test]
+fn surrogate_is_frugal_on_a_noisy_wing_like_problem() {
+    use flapopt::optimize::test_problems::WingLike;
+    for n in [3, 4] {
+        // Reference: the noise-free problem, solved by Nelder–Mead and
+        // by the surrogate with large budgets; they must agree.
+        let smooth = WingLike { n, noise: 0.0 };
+        let reference = |method, budget| {
+            let s = Settings {
+                method,
+                budget,
+                tol: 1e-12,
+                ..Settings::default()
+            };
+            let r = optimize(&smooth, &s, None).expect("runs");
+            r.best_record()
+                .and_then(Record::objective)
+                .expect("feasible")
+        };
+        let f_nm = reference(Method::NelderMead, 4000);
+        let f_sur = reference(Method::Surrogate, 300);
+        assert!(
+            (f_nm - f_sur).abs() < 1e-6 * f_nm.abs(),
+            "{f_nm} vs {f_sur}"
+        );
+        // The noisy problem (relative noise 1e-3) within 60 evaluations.
+        let noisy = WingLike { n, noise: 1e-3 };
+        let s = Settings {
+            method: Method::Surrogate,
+            budget: 60,
+            ..Settings::default()
+        };
+        let r = optimize(&noisy, &s, None).expect("runs");
+        assert!(r.evaluations <= 60);
+        let best = r.best_record().expect("feasible");
+        let (lift, power) = noisy.smooth(&best.x);
+        assert!(
+            (lift - f_nm).abs() < 2e-3 * f_nm.abs(),
+            "n = {n}: {lift} vs {f_nm}"
+        );
+        assert!(power > -1e-3, "n = {n}: power constraint {power}");
+    }
+}

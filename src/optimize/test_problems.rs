@@ -192,3 +192,68 @@ pub fn hs65() -> HsProblem {
 pub fn all() -> Vec<HsProblem> {
     vec![hs18(), hs21(), hs24(), hs29(), hs30(), hs35(), hs65()]
 }
+
+/// A stand-in for the wing problem: n variables in [0, 1]ⁿ, a smooth
+/// non-separable objective ("lift") to maximise, one curved upper limit
+/// ("power") that is active at the optimum, deterministic pseudo-noise of
+/// relative amplitude `noise` (like a simulation converged to a tolerance)
+/// and a failing corner (x₁ > 0.9 and xₙ > 0.9: "no periodic state").
+#[derive(Clone, Debug)]
+pub struct WingLike {
+    pub n: usize,
+    pub noise: f64,
+}
+
+impl WingLike {
+    /// Noise-free objective and constraint.
+    pub fn smooth(&self, x: &[f64]) -> (f64, f64) {
+        let lift = 1.0
+            + x.iter()
+                .enumerate()
+                .map(|(i, &v)| {
+                    let c = 0.9 - 0.25 * i as f64;
+                    -(1.0 + i as f64) * (v - c).powi(2)
+                })
+                .sum::<f64>()
+            + 0.5 * x[0] * x[1];
+        let power = 0.8 - x[0] * x[0] - 0.5 * x[1] - 0.25 * x[1] * x[1] - 0.2 * x[0] * x[2];
+        (lift, power)
+    }
+
+    /// Pseudo-noise in [−1, 1] from the bits of x (deterministic).
+    fn jitter(x: &[f64]) -> f64 {
+        let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+        for v in x {
+            h ^= v.to_bits();
+            h = h.wrapping_mul(0x1000_0000_01b3);
+            h ^= h >> 29;
+        }
+        (h >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
+    }
+}
+
+impl ConstrainedProblem for WingLike {
+    fn dimension(&self) -> usize {
+        self.n
+    }
+
+    fn bounds(&self) -> (Vec<f64>, Vec<f64>) {
+        (vec![0.0; self.n], vec![1.0; self.n])
+    }
+
+    fn num_constraints(&self) -> usize {
+        1
+    }
+
+    fn evaluate(&self, x: &[f64]) -> Result<Evaluation, String> {
+        if x[0] > 0.9 && x[self.n - 1] > 0.9 {
+            return Err("no periodic state".into());
+        }
+        let (lift, power) = self.smooth(x);
+        let e = self.noise * Self::jitter(x);
+        Ok(Evaluation {
+            objective: lift * (1.0 + e),
+            constraints: vec![power + 0.1 * e],
+        })
+    }
+}
