@@ -23,6 +23,7 @@ use std::sync::{Condvar, Mutex, MutexGuard};
 use rayon::prelude::*;
 
 use super::problem::{ConstrainedProblem, Evaluation};
+use super::select::argmin;
 use super::settings::{Bounds, Method, StopReason};
 
 /// One evaluation, in the order it was made.
@@ -102,15 +103,7 @@ pub(crate) fn least_violation(history: &[Record]) -> Option<usize> {
 }
 
 fn argmax_by(history: &[Record], key: impl Fn(&Record) -> Option<f64>) -> Option<usize> {
-    history
-        .iter()
-        .enumerate()
-        .filter_map(|(i, r)| key(r).map(|k| (i, k)))
-        .fold(None, |acc: Option<(usize, f64)>, (i, k)| match acc {
-            Some((_, best)) if best >= k => acc,
-            _ => Some((i, k)),
-        })
-        .map(|(i, _)| i)
+    argmin(history, |r| key(r).map(|k| -k)).map(|(i, _)| i)
 }
 
 type Key = Vec<u64>;

@@ -20,6 +20,7 @@ pub mod nelder_mead;
 pub mod penalty;
 pub mod problem;
 pub mod pso;
+mod select;
 pub mod settings;
 pub mod surrogate;
 pub mod test_problems;

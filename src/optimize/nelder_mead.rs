@@ -16,19 +16,12 @@ use argmin::solver::neldermead::NelderMead;
 use super::argmin_bridge::{Guarded, PenaltyCost};
 use super::evaluator::Evaluator;
 use super::penalty::{Penalty, COST_CAP};
+use super::select::argmin;
 use super::settings::{OptError, Settings, StopReason};
 
 /// Index of the best merit point in the history.
 pub(crate) fn best_merit(eval: &Evaluator<'_>, penalty: Penalty) -> Option<(usize, f64)> {
-    eval.with_history(|h| {
-        h.iter()
-            .enumerate()
-            .map(|(i, r)| (i, penalty.cost(&r.outcome)))
-            .fold(None, |acc: Option<(usize, f64)>, (i, c)| match acc {
-                Some((_, b)) if b <= c => acc,
-                _ => Some((i, c)),
-            })
-    })
+    eval.with_history(|h| argmin(h, |r| Some(penalty.cost(&r.outcome))))
 }
 
 pub(crate) fn run(eval: &Evaluator<'_>, settings: &Settings) -> Result<StopReason, OptError> {

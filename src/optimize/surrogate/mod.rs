@@ -48,6 +48,7 @@ use rand::rngs::StdRng;
 use rand::{Rng, SeedableRng};
 
 use super::evaluator::{Evaluator, Record};
+use super::select::argmin;
 use super::settings::{OptError, Settings, StopReason};
 use model::{Interpolation, Quadratic};
 use subproblem::{project_psd, Subproblem};
@@ -138,14 +139,7 @@ impl Run<'_, '_> {
 
     /// Index of the best merit point (ties: the earlier).
     fn iterate(&self, pts: &[Point]) -> Option<usize> {
-        pts.iter()
-            .enumerate()
-            .map(|(i, p)| (i, self.merit_of(p)))
-            .fold(None, |acc: Option<(usize, f64)>, (i, c)| match acc {
-                Some((_, b)) if b <= c => acc,
-                _ => Some((i, c)),
-            })
-            .map(|(i, _)| i)
+        argmin(pts, |p| Some(self.merit_of(p))).map(|(i, _)| i)
     }
 
     /// Interpolation set size 2n+1 (COBYQA's default; fuller sets fit
@@ -278,14 +272,10 @@ impl Run<'_, '_> {
         let (lo, hi) = self.step_box(&md.xk);
         let pois = md.set.poisedness(delta, &lo, &hi);
         // Score: |ℓ_j| weighted by distance (BOBYQA's choice of the point to drop).
-        let (j, score) = pois
-            .iter()
-            .enumerate()
-            .map(|(j, (l, _))| {
-                let dist = md.set.offsets[j].norm() / delta;
-                (j, l * dist.max(1.0).powi(3))
-            })
-            .fold((0, 0.0), |a, b| if b.1 > a.1 { b } else { a });
+        let (j, score) = argmin(pois.iter().zip(&md.set.offsets), |((l, _), s)| {
+            Some(-l * (s.norm() / delta).max(1.0).powi(3))
+        })
+        .map(|(j, k)| (j, -k))?;
         let far = md.set.radius() > 2.0 * delta;
         if !far && score <= LAMBDA_MAX {
             return None;
@@ -339,10 +329,7 @@ impl Run<'_, '_> {
         let pts = self.eval.with_history(points);
         if pts.is_empty() {
             let x = self.random_point();
-            return match self.eval.evaluate(&x) {
-                None => Next::Stop(StopReason::Budget),
-                Some(_) => Next::Continue,
-            };
+            return self.probe(&x);
         }
         let Some(md) = self.models(&pts) else {
             return self.repair_linear(&pts);
@@ -376,25 +363,30 @@ impl Run<'_, '_> {
             Ok(e) if pred > 0.0 => {
                 (phi0 - merit(self.mu, e.objective, e.constraints.iter().copied())) / pred
             }
-            Ok(_) => -1.0,
-            Err(_) => -1.0,
+            _ => -1.0,
         };
         self.radius.update(ratio, dn);
-        if ratio < ETA_OK
-            && self.radius.delta <= self.radius.rho * (1.0 + 1e-12)
-            && delta <= self.radius.rho * (1.0 + 1e-12)
-        {
+        if ratio >= ETA_OK {
+            return Next::Continue;
+        }
+        // A poor step: improve the geometry if needed; at the floor Δ = ρ
+        // with a good set, lower the resolution ρ.
+        let floor = self.radius.rho * (1.0 + 1e-12);
+        if delta <= floor && self.radius.delta <= floor {
             return self.improve_or_reduce(&md, false);
         }
-        if ratio < ETA_OK {
-            if let Some(y) = self.geometry_point(&md) {
-                return match self.evaluate(&y) {
-                    None => Next::Stop(StopReason::Budget),
-                    Some(_) => Next::Continue,
-                };
-            }
+        match self.geometry_point(&md) {
+            Some(y) => self.probe(y.as_slice()),
+            None => Next::Continue,
         }
-        Next::Continue
+    }
+
+    /// Evaluates `y` (to enrich the models); stops if the budget is spent.
+    fn probe(&self, y: &[f64]) -> Next {
+        match self.eval.evaluate(y) {
+            None => Next::Stop(StopReason::Budget),
+            Some(_) => Next::Continue,
+        }
     }
 
     /// Too few poised points: add x_k ± Δeᵢ for a missing direction.
@@ -407,10 +399,7 @@ impl Run<'_, '_> {
         let design = initial_design(&xk, self.radius.delta, &b.lower, &b.upper);
         for y in design {
             if self.eval.lookup(&y).is_none() {
-                return match self.eval.evaluate(&y) {
-                    None => Next::Stop(StopReason::Budget),
-                    Some(_) => Next::Continue,
-                };
+                return self.probe(&y);
             }
         }
         self.reduce(false)

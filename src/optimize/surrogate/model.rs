@@ -24,6 +24,8 @@
 
 use nalgebra::{DMatrix, DVector};
 
+use crate::optimize::select::argmin;
+
 /// q(s) = c + gᵀs + ½ sᵀHs around a centre.
 #[derive(Clone, Debug)]
 pub struct Quadratic {
@@ -186,20 +188,12 @@ impl Interpolation {
                     cands.push(e.clone());
                     cands.push(-e);
                 }
-                cands
+                let cands: Vec<DVector<f64>> = cands
                     .into_iter()
                     .map(|d| d.zip_zip_map(lo, hi, |v, a, b| v.clamp(a, b)))
-                    .map(|d| (l.value(&d).abs(), d))
-                    .fold(
-                        (0.0, DVector::zeros(n)),
-                        |acc, c| {
-                            if c.0 > acc.0 {
-                                c
-                            } else {
-                                acc
-                            }
-                        },
-                    )
+                    .collect();
+                argmin(&cands, |d| Some(-l.value(d).abs()))
+                    .map_or((0.0, DVector::zeros(n)), |(i, v)| (-v, cands[i].clone()))
             })
             .collect()
     }

@@ -7,10 +7,12 @@
 //! μ is raised to 2·max λᵢ whenever the subproblem multipliers exceed it,
 //! so that φ_μ stays exact (Nocedal & Wright 2006, §18.3).
 //!
-//! Radius update (Conn, Gould & Toint, *Trust-Region Methods*, 2000, §6.1,
-//! with Powell's lower bound ρ_k ≤ Δ that is lowered only when the model is
-//! good): ρ ≥ 0.7 → Δ ← min(max(Δ, 2‖d‖), Δ_max); 0.1 ≤ ρ < 0.7 → Δ kept;
-//! ρ < 0.1 → Δ ← max(½‖d‖, ½Δ)…, see [`Radius::update`].
+//! Radius update (Conn, Gould & Toint, *Trust-Region Methods*, SIAM 2000,
+//! §6.1, with Powell's resolution ρ ≤ Δ from UOBYQA/BOBYQA, lowered only
+//! when the model is good but steps fail or are short):
+//! ρ_ratio ≥ 0.7 → Δ ← min(max(Δ, 2‖d‖), Δ_max); 0.1 ≤ ρ_ratio < 0.7 → Δ
+//! kept; ρ_ratio < 0.1 → Δ ← max(Δ/2, ρ). Lowering ρ: ρ ← ρ/10, or
+//! √(ρ ρ_end) within 16 ρ_end, and Δ ← max(Δ/2, ρ) (BOBYQA's rule).
 
 /// Ratio thresholds.
 pub const ETA_GOOD: f64 = 0.7;
