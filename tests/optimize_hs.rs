@@ -449,3 +449,85 @@ fn surrogate_is_frugal_on_a_noisy_wing_like_problem() {
         assert!(power > -1e-3, "n = {n}: power constraint {power}");
     }
 }
+
+/// Every evaluation fails.
+struct AlwaysFails;
+
+impl ConstrainedProblem for AlwaysFails {
+    fn dimension(&self) -> usize {
+        2
+    }
+    fn bounds(&self) -> (Vec<f64>, Vec<f64>) {
+        (vec![0.0; 2], vec![1.0; 2])
+    }
+    fn num_constraints(&self) -> usize {
+        1
+    }
+    fn evaluate(&self, _: &[f64]) -> Result<Evaluation, String> {
+        Err("diverged".into())
+    }
+}
+
+#[test]
+fn all_failures_and_failing_starts_are_handled() {
+    for method in Method::ALL {
+        let s = Settings {
+            method,
+            budget: 50,
+            ..Settings::default()
+        };
+        let r = optimize(&AlwaysFails, &s, None).expect("runs");
+        assert!(r.evaluations <= 50 && r.evaluations > 0, "{method}");
+        assert!(r.best.is_none() && r.least_violation.is_none(), "{method}");
+        assert!(r.history.iter().all(|h| h.outcome.is_err()));
+    }
+    // HS35 from a start in its failing region (x₁ + x₂ > 2.5).
+    for method in [Method::NelderMead, Method::Surrogate] {
+        let s = Settings {
+            method,
+            budget: 400,
+            start: Some(vec![2.0, 1.0, 0.0]),
+            ..Settings::default()
+        };
+        let r = optimize(&Failing(test_problems_hs35()), &s, None).expect("runs");
+        assert!(r.history[0].outcome.is_err(), "{method}");
+        let f = -r
+            .best_record()
+            .and_then(Record::objective)
+            .expect("feasible");
+        assert!((f - 1.0 / 9.0).abs() < 1e-3, "{method}: f = {f}");
+    }
+}
+
+#[test]
+fn one_dimensional_and_unconstrained_problems_work() {
+    /// max −(x − 0.3)² on [0, 1].
+    struct OneD;
+    impl ConstrainedProblem for OneD {
+        fn dimension(&self) -> usize {
+            1
+        }
+        fn bounds(&self) -> (Vec<f64>, Vec<f64>) {
+            (vec![0.0], vec![1.0])
+        }
+        fn num_constraints(&self) -> usize {
+            0
+        }
+        fn evaluate(&self, x: &[f64]) -> Result<Evaluation, String> {
+            Ok(Evaluation {
+                objective: -(x[0] - 0.3).powi(2),
+                constraints: vec![],
+            })
+        }
+    }
+    for method in Method::ALL {
+        let s = Settings {
+            method,
+            budget: 300,
+            ..Settings::default()
+        };
+        let r = optimize(&OneD, &s, None).expect("runs");
+        let best = r.best_record().expect("feasible");
+        assert!((best.x[0] - 0.3).abs() < 1e-2, "{method}: {:?}", best.x);
+    }
+}

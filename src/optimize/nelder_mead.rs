@@ -7,15 +7,18 @@
 //! `tol · (1 + |φ(x₀)|)`. Each restart starts from the best merit point so
 //! far with half the previous step, which repairs collapsed simplices (the
 //! penalty kink on active constraints). The run stops on the budget, when a
-//! restart improves the merit by less than the tolerance (`Converged`), or
-//! when the step falls below `tol · max range` (`Tolerance`).
+//! restart improves the merit by less than the tolerance (`Converged`),
+//! when the step falls below `tol · max range` (`Tolerance`), or when a
+//! restart finds no new point (`Stalled`). Restart steps alternate in sign;
+//! while every evaluation so far failed, restarts double the step instead
+//! (up to half the box) to search for a working region.
 
 use argmin::core::Executor;
 use argmin::solver::neldermead::NelderMead;
 
 use super::argmin_bridge::{Guarded, PenaltyCost};
 use super::evaluator::Evaluator;
-use super::penalty::{Penalty, COST_CAP};
+use super::penalty::{Penalty, COST_CAP, FAILURE_COST};
 use super::select::argmin;
 use super::settings::{OptError, Settings, StopReason};
 
@@ -33,6 +36,7 @@ pub(crate) fn run(eval: &Evaluator<'_>, settings: &Settings) -> Result<StopReaso
     let mut step = settings.radius(&bounds);
     let min_step = settings.tol * bounds.max_range();
     let mut previous = f64::INFINITY;
+    let mut restart = 0_usize;
     loop {
         if eval.exhausted() {
             return Ok(StopReason::Budget);
@@ -40,17 +44,21 @@ pub(crate) fn run(eval: &Evaluator<'_>, settings: &Settings) -> Result<StopReaso
         if step < min_step {
             return Ok(StopReason::Tolerance);
         }
+        // Steps alternate in sign between restarts (flipped at a bound).
+        let signed = if restart.is_multiple_of(2) {
+            step
+        } else {
+            -step
+        };
         let simplex: Vec<Vec<f64>> = std::iter::once(x.clone())
             .chain((0..x.len()).map(|i| {
                 let mut v = x.clone();
-                v[i] += if v[i] + step <= bounds.upper[i] {
-                    step
-                } else {
-                    -step
-                };
+                let inside = (bounds.lower[i]..=bounds.upper[i]).contains(&(v[i] + signed));
+                v[i] += if inside { signed } else { -signed };
                 v
             }))
             .collect();
+        let used = eval.used();
         let Some(i0) = eval.evaluate(&x) else {
             return Ok(StopReason::Budget);
         };
@@ -77,11 +85,21 @@ pub(crate) fn run(eval: &Evaluator<'_>, settings: &Settings) -> Result<StopReaso
         if eval.exhausted() {
             return Ok(StopReason::Budget);
         }
-        if previous - value <= settings.tol * (1.0 + value.abs()) {
+        if eval.used() == used {
+            return Ok(StopReason::Stalled);
+        }
+        // Only failures so far: search wider instead of finer.
+        let failed = value >= FAILURE_COST;
+        if !failed && previous - value <= settings.tol * (1.0 + value.abs()) {
             return Ok(StopReason::Converged);
         }
         previous = value;
         x = eval.record(best).x;
-        step *= 0.5;
+        step = if failed {
+            (2.0 * step).min(0.5 * bounds.min_range())
+        } else {
+            0.5 * step
+        };
+        restart += 1;
     }
 }
