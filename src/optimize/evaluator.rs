@@ -315,3 +315,66 @@ impl<'a> Evaluator<'a> {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::sync::atomic::{AtomicUsize, Ordering};
+
+    struct Square(AtomicUsize);
+
+    impl ConstrainedProblem for Square {
+        fn dimension(&self) -> usize {
+            1
+        }
+        fn bounds(&self) -> (Vec<f64>, Vec<f64>) {
+            (vec![-1.0], vec![1.0])
+        }
+        fn num_constraints(&self) -> usize {
+            1
+        }
+        fn evaluate(&self, x: &[f64]) -> Result<Evaluation, String> {
+            self.0.fetch_add(1, Ordering::SeqCst);
+            if x[0] > 0.5 {
+                return Ok(Evaluation {
+                    objective: f64::NAN,
+                    constraints: vec![0.0],
+                });
+            }
+            Ok(Evaluation {
+                objective: -x[0] * x[0],
+                constraints: vec![x[0]],
+            })
+        }
+    }
+
+    #[test]
+    fn batches_dedupe_project_and_respect_the_budget() {
+        let p = Square(AtomicUsize::new(0));
+        let bounds = Bounds {
+            lower: vec![-1.0],
+            upper: vec![1.0],
+        };
+        let eval = Evaluator::new(&p, bounds, 3, None);
+        // 2.0 and 1.0 project to the same point; −0.0 and 0.0 are one key.
+        let xs = [
+            vec![2.0],
+            vec![1.0],
+            vec![-0.0],
+            vec![0.0],
+            vec![0.25],
+            vec![-0.5],
+        ];
+        let idx = eval.evaluate_batch(&xs);
+        assert_eq!(idx, vec![Some(0), Some(0), Some(1), Some(1), Some(2), None]);
+        assert_eq!(p.0.load(Ordering::SeqCst), 3);
+        assert!(eval.exhausted());
+        // Memoised points are still answered after the budget is spent.
+        assert_eq!(eval.evaluate(&[0.0]), Some(1));
+        let r = eval.into_result(Method::Surrogate, StopReason::Budget);
+        assert_eq!(r.history[0].x, vec![1.0]);
+        assert!(r.history[0].outcome.is_err(), "NaN objective is a failure");
+        assert_eq!(r.best, Some(1)); // x = 0: feasible, objective 0
+        assert_eq!(r.least_violation, Some(1));
+    }
+}
