@@ -1,8 +1,9 @@
 //! PSO, then the surrogate method (method `hybrid`).
 //!
 //! A swarm spends `hybrid_share` of the budget exploring the box globally;
-//! the surrogate method then starts from its best feasible point (or, if
-//! none, its least-violation point) with the remaining budget and an
+//! the surrogate method then starts from the best feasible point so far
+//! (the given start, if any, is evaluated first and competes; if nothing is
+//! feasible, the least-violation point) with the remaining budget and an
 //! initial radius of a tenth of the default. Both phases share the one
 //! evaluator, so the swarm's points are memoised and feed the surrogate's
 //! interpolation models.
@@ -12,8 +13,16 @@ use super::settings::{OptError, Settings, StopReason};
 use super::{pso, surrogate};
 
 pub(crate) fn run(eval: &Evaluator<'_>, settings: &Settings) -> Result<StopReason, OptError> {
+    // A given start competes with the swarm's points for the second phase.
+    if let Some(start) = &settings.start {
+        eval.evaluate(start);
+    }
     let share = ((settings.budget as f64 * settings.hybrid_share) as usize).max(1);
-    pso::run(eval, settings, share)?;
+    let left = eval.budget().saturating_sub(eval.used());
+    if left == 0 {
+        return Ok(StopReason::Budget);
+    }
+    pso::run(eval, settings, share.min(left))?;
     if eval.exhausted() {
         return Ok(StopReason::Budget);
     }
