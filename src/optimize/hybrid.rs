@@ -4,7 +4,7 @@
 //! the surrogate method then starts from the best feasible point so far
 //! (the given start, if any, is evaluated first and competes; if nothing is
 //! feasible, the least-violation point) with the remaining budget and an
-//! initial radius of a tenth of the default. Both phases share the one
+//! initial radius of half the default. Both phases share the one
 //! evaluator, so the swarm's points are memoised and feed the surrogate's
 //! interpolation models.
 
@@ -33,6 +33,6 @@ pub(crate) fn run(eval: &Evaluator<'_>, settings: &Settings) -> Result<StopReaso
     });
     let bounds = eval.bounds().clone();
     let start = start.unwrap_or_else(|| settings.start_point(&bounds));
-    let delta0 = 0.1 * settings.radius(&bounds);
+    let delta0 = 0.5 * settings.radius(&bounds);
     surrogate::run_from(eval, settings, &start, delta0)
 }
