@@ -2,7 +2,9 @@
 //!
 //! From W. Hock & K. Schittkowski, *Test Examples for Nonlinear Programming
 //! Codes*, Lecture Notes in Economics and Mathematical Systems 187,
-//! Springer, 1981 (problem numbers as there). They are stated as
+//! Springer, 1981 (problem numbers as there); definitions, bounds and
+//! starts cross-checked against the JuliaSmoothOptimizers
+//! `OptimizationProblems.jl` models (`src/hs18.jl` … `src/hs65.jl`). They are stated as
 //! minimise f(x) s.t. gᵢ(x) ≥ 0; here the objective is −f (to maximise).
 //! Where the original has no (or one-sided) bounds a stated box around the
 //! optimum is added, which leaves the optimum unchanged:
