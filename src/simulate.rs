@@ -3,6 +3,7 @@
 
 use serde::Serialize;
 
+use crate::integrate::cycle::CycleError;
 use crate::integrate::newmark::StepError;
 use crate::integrate::periodic::{steady_state, PeriodicError, PeriodicSettings};
 use crate::params::{ParamError, Params};
@@ -30,6 +31,9 @@ pub struct Stats {
     pub residual_evaluations: usize,
     /// Iteration-matrix builds and LU factorizations.
     pub factorizations: usize,
+    /// Steps per cycle actually used (the requested number, doubled once or
+    /// twice when Newton–Raphson failed at it; see [`simulate_model`]).
+    pub steps_per_cycle: usize,
     /// Scaled cycle-start mismatch ‖X(T) − X(0)‖ of the final cycle.
     pub periodic_residual: f64,
 }
@@ -125,31 +129,59 @@ pub fn settings(params: &Params) -> PeriodicSettings {
     }
 }
 
-/// Simulate an already built model.
+/// Simulate an already built model. If a Newmark step fails (Newton–Raphson
+/// diverges, or the state turns non-finite), which happens when a stiff,
+/// lightly damped twist mode is far under-resolved, the whole search is
+/// repeated with twice, then four times, the steps per cycle; the steps
+/// actually used are reported in [`Stats::steps_per_cycle`].
 pub fn simulate_model(model: &Model, set: &PeriodicSettings) -> Result<SimResult, SimError> {
-    let p = steady_state(model, set).map_err(|e| match e {
-        PeriodicError::Step { cycle, error } => match error.error {
-            StepError::NonFinite => SimError::NonFinite {
-                cycle,
-                step: error.step,
-            },
-            StepError::NoConvergence {
-                iterations,
-                correction,
-            } => SimError::NewtonFailed {
-                cycle,
-                step: error.step,
-                iterations,
-                residual: correction,
-            },
+    let mut attempt = *set;
+    let mut failure = None;
+    for _ in 0..=MAX_REFINEMENTS {
+        match steady_state(model, &attempt) {
+            Ok(mut p) => {
+                p.stats.steps_per_cycle = attempt.steps_per_cycle;
+                return Ok(reduce(p.cycle.series, p.stats, model.drive.frequency));
+            }
+            Err(PeriodicError::NotPeriodic { cycles, residual }) => {
+                return Err(SimError::NotPeriodic {
+                    cycles,
+                    residual,
+                    tol: set.tol,
+                })
+            }
+            Err(PeriodicError::Step { cycle, error }) => {
+                failure.get_or_insert(step_error(cycle, error));
+                attempt.steps_per_cycle *= 2;
+            }
+        }
+    }
+    Err(failure.unwrap_or(SimError::NotPeriodic {
+        cycles: 0,
+        residual: f64::NAN,
+        tol: set.tol,
+    }))
+}
+
+/// Refinements (doublings of the steps per cycle) tried after a failed step.
+const MAX_REFINEMENTS: usize = 2;
+
+fn step_error(cycle: usize, e: CycleError) -> SimError {
+    match e.error {
+        StepError::NonFinite => SimError::NonFinite {
+            cycle,
+            step: e.step,
         },
-        PeriodicError::NotPeriodic { cycles, residual } => SimError::NotPeriodic {
-            cycles,
-            residual,
-            tol: set.tol,
+        StepError::NoConvergence {
+            iterations,
+            correction,
+        } => SimError::NewtonFailed {
+            cycle,
+            step: e.step,
+            iterations,
+            residual: correction,
         },
-    })?;
-    Ok(reduce(p.cycle.series, p.stats, model.drive.frequency))
+    }
 }
 
 fn mean(x: &[f64]) -> f64 {

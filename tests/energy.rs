@@ -24,7 +24,7 @@ fn free_vibration_conserves_energy() {
     let l = m.mass_matrix(&w).cholesky().unwrap().l();
     let li = l.try_inverse().unwrap();
     let k = m.stiffness(&DofVec::zeros());
-    let omega_min = (&li * k * li.transpose())
+    let omega_min = (li * k * li.transpose())
         .symmetric_eigenvalues()
         .min()
         .sqrt();

@@ -68,8 +68,8 @@ pub enum CliError {
     Design { origin: String, error: DesignError },
     #[error(transparent)]
     Output(#[from] OutputError),
-    #[error("{0}")]
-    Unavailable(&'static str),
+    #[error("optimizer: {0}")]
+    Optimizer(#[from] crate::optimize::OptError),
     #[error("cannot write to stdout: {0}")]
     Stdout(#[from] std::io::Error),
 }

@@ -8,7 +8,10 @@ use super::{CliError, Format, ProblemArgs};
 use crate::design::{RunChoice, WingDesign};
 use crate::io::opt_report::{optimize_text, write_optimize_outputs, OptimizeReport};
 use crate::io::output::{create_out_dir, to_json};
-use crate::io::OptRun;
+use crate::io::{OptRecord, OptRun};
+use crate::optimize::{optimize, Record, Settings};
+
+use super::progress::Progress;
 
 #[derive(Debug, Args)]
 pub struct OptimizeArgs {
@@ -64,37 +67,52 @@ pub(super) fn run(args: &OptimizeArgs, stdout: &mut dyn Write) -> Result<(), Cli
     Ok(())
 }
 
-/// TO WIRE: the one call into the optimizers, which are not in this tree yet.
-///
-/// With `optimize::{optimize, Settings, Method}` in place the body becomes:
-/// ```text
-/// let mut settings = Settings { start: design.start(), ..Settings::default() };
-/// if let Some(m) = &choice.method { settings.method = m.parse()?; }  // Method: FromStr
-/// if let Some(b) = choice.budget { settings.budget = b; }
-/// if let Some(s) = choice.seed { settings.seed = s; }
-/// let progress = Progress::new(Some(settings.budget), show_progress);
-/// let on_record = |r: &Record| progress.record(
-///     r.outcome.as_ref().ok().filter(|e| e.is_feasible()).map(|e| e.objective));
-/// let r = optimize(design, &settings, Some(&on_record));
-/// progress.finish();
-/// let r = r?;                                        // needs a CliError variant for OptError
-/// Ok(OptRun {
-///     method: <name of r.method as in --method>,
-///     evaluations: r.evaluations,
-///     stop_reason: r.stop_reason.to_string(),
-///     best: r.best,
-///     least_violation: r.least_violation,
-///     history: r.history.into_iter()
-///         .map(|rec| OptRecord { x: rec.x, outcome: rec.outcome })
-///         .collect(),
-/// })
-/// ```
+/// Run the chosen optimizer on the design problem, with a progress bar on
+/// stderr (hidden when stderr is not a terminal or the output is JSON).
 fn run_optimizer(
-    _design: &WingDesign,
-    _choice: &RunChoice,
-    _show_progress: bool,
+    design: &WingDesign,
+    choice: &RunChoice,
+    show_progress: bool,
 ) -> Result<OptRun, CliError> {
-    Err(CliError::Unavailable(
-        "the optimizers are not in this build yet; the problem and its [optimize] section are valid",
-    ))
+    let mut settings = Settings {
+        start: design.start(),
+        ..Settings::default()
+    };
+    if let Some(m) = &choice.method {
+        settings.method = m.parse()?;
+    }
+    if let Some(b) = choice.budget {
+        settings.budget = b;
+    }
+    if let Some(s) = choice.seed {
+        settings.seed = s;
+    }
+    let progress = Progress::new(Some(settings.budget), show_progress);
+    let on_record = |r: &Record| {
+        progress.record(
+            r.outcome
+                .as_ref()
+                .ok()
+                .filter(|e| e.is_feasible())
+                .map(|e| e.objective),
+        )
+    };
+    let result = optimize(design, &settings, Some(&on_record));
+    progress.finish();
+    let r = result?;
+    Ok(OptRun {
+        method: r.method.name().to_string(),
+        evaluations: r.evaluations,
+        stop_reason: r.stop_reason.to_string(),
+        best: r.best,
+        least_violation: r.least_violation,
+        history: r
+            .history
+            .into_iter()
+            .map(|rec| OptRecord {
+                x: rec.x,
+                outcome: rec.outcome,
+            })
+            .collect(),
+    })
 }

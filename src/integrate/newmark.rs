@@ -38,7 +38,7 @@ impl Jacobian {
 }
 
 /// Refresh a carried-over Jacobian when Newton contracts by less than this.
-pub const REFRESH_RATIO: f64 = 0.1;
+pub const REFRESH_RATIO: f64 = 0.4;
 /// Refresh even a fresh Jacobian when Newton contracts by less than this.
 pub const STALL_RATIO: f64 = 0.5;
 use crate::simulate::Stats;

@@ -249,8 +249,8 @@ mod tests {
             for c in 0..3 {
                 let (_, grad) = gradient(
                     |x: SVector<_, NDOF>| {
-                        let arr: [_; NDOF] = std::array::from_fn(|i| x[i].clone());
-                        position(&g, x0, y0, &arr)[c].clone()
+                        let arr: [_; NDOF] = std::array::from_fn(|i| x[i]);
+                        position(&g, x0, y0, &arr)[c]
                     },
                     &SVector::<f64, NDOF>::from(w),
                 );

@@ -112,7 +112,7 @@ impl Plate {
         let e = SVector::<f64, ELASTIC>::from_fn(|i, _| w[FIRST_ELASTIC + i]);
         let (_, g) = gradient(
             |x: SVector<_, ELASTIC>| {
-                let arr: [_; ELASTIC] = std::array::from_fn(|i| x[i].clone());
+                let arr: [_; ELASTIC] = std::array::from_fn(|i| x[i]);
                 self.energy(stations, &arr)
             },
             &e,
@@ -127,7 +127,7 @@ impl Plate {
         let e = SVector::<f64, ELASTIC>::from_fn(|i, _| w[FIRST_ELASTIC + i]);
         let (_, _, h) = hessian(
             |x: SVector<_, ELASTIC>| {
-                let arr: [_; ELASTIC] = std::array::from_fn(|i| x[i].clone());
+                let arr: [_; ELASTIC] = std::array::from_fn(|i| x[i]);
                 self.energy(stations, &arr)
             },
             &e,
