@@ -1,0 +1,172 @@
+//! Checks of the periodic steady state (MODEL.md §5) on the hawkmoth
+//! benchmark: energy balance, numerical convergence, the rigid limit of the
+//! compliant thorax, half-cycle symmetry, and the periodic-state solver.
+
+use flapopt::integrate::{cycle, newmark::Newmark};
+use flapopt::params::{Acceleration, Params, ThoraxModel};
+use flapopt::physics::{model::Model, DofVec};
+use flapopt::simulate::{simulate, SimResult, Stats};
+use flapopt::test_models::hawkmoth;
+
+fn rel(a: f64, b: f64) -> f64 {
+    (a - b).abs() / b.abs()
+}
+
+fn run(p: &Params) -> SimResult {
+    simulate(p).unwrap_or_else(|e| panic!("{e}"))
+}
+
+fn rigid() -> Params {
+    let mut p = hawkmoth();
+    p.thorax.model = ThoraxModel::Rigid;
+    p
+}
+
+/// Over a periodic cycle kinetic and elastic energy return to their start,
+/// so the net mean driver power equals the mean aerodynamic dissipation.
+#[test]
+fn mean_driver_power_equals_aerodynamic_dissipation() {
+    for p in [hawkmoth(), rigid()] {
+        let r = run(&p);
+        let e = rel(r.mean_power_w, r.mean_aero_dissipation_w);
+        eprintln!("{:?}: P̄ vs dissipation {e:.2e}", p.thorax.model);
+        assert!(
+            e < 5e-3,
+            "{:?}: P̄ {} vs D̄ {} ({e:.1e})",
+            p.thorax.model,
+            r.mean_power_w,
+            r.mean_aero_dissipation_w
+        );
+        assert!(r.mean_power_w > 0.0 && r.mean_lift_n > 0.0);
+    }
+}
+
+/// Doubling the steps per cycle, and doubling the strips, each moves L̄ and
+/// P̄ by less than 0.5 %.
+#[test]
+fn results_converge_in_steps_and_strips() {
+    let base = run(&hawkmoth());
+    let mut fine_t = hawkmoth();
+    fine_t.numerics.steps_per_cycle *= 2;
+    let mut fine_x = hawkmoth();
+    fine_x.numerics.strips *= 2;
+    for (what, p) in [("steps", fine_t), ("strips", fine_x)] {
+        let r = run(&p);
+        let (dl, dp) = (
+            rel(r.mean_lift_n, base.mean_lift_n),
+            rel(r.mean_power_w, base.mean_power_w),
+        );
+        eprintln!("doubling {what}: ΔL̄ {dl:.2e}, ΔP̄ {dp:.2e}");
+        assert!(
+            dl < 5e-3 && dp < 5e-3,
+            "doubling {what}: ΔL̄ {dl:.2e}, ΔP̄ {dp:.2e}"
+        );
+    }
+}
+
+/// A compliant thorax 10³× stiffer than the wing's inertial stiffness
+/// I(2πf)² (I: the φ_w entry of ∂f/∂ẅ, plate plus added mass, at rest)
+/// reproduces the rigid thorax within 0.5 %.
+#[test]
+fn stiff_compliant_thorax_approaches_rigid_limit() {
+    let mut p = hawkmoth();
+    let m = Model::new(&p).unwrap();
+    let inertia = m.acceleration_jacobian(&DofVec::zeros(), &DofVec::zeros())[(0, 0)];
+    let omega = 2.0 * std::f64::consts::PI * p.drive.frequency_hz;
+    p.thorax.k_phi_nm_per_rad = 1e3 * inertia * omega * omega;
+    let stiff = run(&p);
+    let r = run(&rigid());
+    eprintln!(
+        "stiff compliant vs rigid: ΔL̄ {:.2e}, ΔP̄ {:.2e}",
+        rel(stiff.mean_lift_n, r.mean_lift_n),
+        rel(stiff.mean_power_w, r.mean_power_w)
+    );
+    for (name, a, b) in [
+        ("L̄", stiff.mean_lift_n, r.mean_lift_n),
+        ("P̄", stiff.mean_power_w, r.mean_power_w),
+        (
+            "α amplitude",
+            stiff.amplitude_deg.alpha,
+            r.amplitude_deg.alpha,
+        ),
+    ] {
+        assert!(rel(a, b) < 5e-3, "{name}: compliant {a} vs rigid {b}");
+    }
+    assert!(
+        stiff.phase_lag_deg.abs() < 0.5,
+        "lag {}",
+        stiff.phase_lag_deg
+    );
+}
+
+/// Under the harmonic drive the hover system is symmetric under the
+/// reflection z → −z with t → t + T/2 (MODEL.md §1: r(−w) = S r(w)), so
+/// α(t + T/2) = −α(t), u(t + T/2) = u(t), and both half-strokes lift equally.
+#[test]
+fn half_cycle_symmetry_under_harmonic_drive() {
+    for p in [hawkmoth(), rigid()] {
+        let r = run(&p);
+        let s = &r.final_cycle;
+        let n = s.alpha.len();
+        let h = n / 2;
+        let amp = r.amplitude_deg.alpha.to_radians();
+        for k in 0..h {
+            assert!(
+                (s.alpha[k + h] + s.alpha[k]).abs() < 1e-4 * amp,
+                "α at step {k}"
+            );
+            assert!((s.phi_w[k + h] + s.phi_w[k]).abs() < 1e-4 * amp);
+        }
+        let down: f64 = s.lift_n[..h].iter().sum();
+        let up: f64 = s.lift_n[h..].iter().sum();
+        assert!(rel(down, up) < 1e-3, "downstroke {down} vs upstroke {up}");
+    }
+}
+
+/// Solving for the periodic state (Anderson mixing, u included) and plain
+/// marching from rest give the same L̄ and P̄: march 40 cycles (the undamped
+/// in-plane ringing never lets plain marching meet the tolerance) and
+/// compare the last cycle's means. At 800 steps per cycle: at 400 the ringing
+/// that plain marching keeps makes Newton–Raphson fail within 40 cycles.
+#[test]
+fn periodic_solver_does_not_move_the_means() {
+    let mut p = hawkmoth();
+    p.numerics.steps_per_cycle = 800;
+    let solved = run(&p);
+    assert_eq!(p.numerics.acceleration, Acceleration::Anderson);
+    let m = Model::new(&p).unwrap();
+    let rate = 2.0 * std::f64::consts::PI * p.drive.frequency_hz;
+    let steps = solved.stats.steps_per_cycle;
+    let nm = Newmark::new(
+        1.0 / p.drive.frequency_hz,
+        steps,
+        rate * rate,
+        p.wing.span_m,
+    );
+    let mut stats = Stats::default();
+    let (mut w, mut wd) = (DofVec::zeros(), DofVec::zeros());
+    let mut last = None;
+    for _ in 0..40 {
+        let c = cycle::run(&m, &nm, steps, &w, &wd, &mut stats).unwrap_or_else(|e| panic!("{e:?}"));
+        (w, wd) = (c.end.w, c.end.wd);
+        last = Some(c.series);
+    }
+    let s = last.unwrap();
+    let mean = |x: &[f64]| x.iter().sum::<f64>() / x.len() as f64;
+    let (l, pw) = (mean(&s.lift_n), mean(&s.power_w));
+    eprintln!(
+        "marched vs solved: ΔL̄ {:.2e}, ΔP̄ {:.2e}",
+        rel(l, solved.mean_lift_n),
+        rel(pw, solved.mean_power_w)
+    );
+    assert!(
+        rel(l, solved.mean_lift_n) < 2e-3,
+        "L̄ marched {l} vs solved {}",
+        solved.mean_lift_n
+    );
+    assert!(
+        rel(pw, solved.mean_power_w) < 2e-3,
+        "P̄ marched {pw} vs solved {}",
+        solved.mean_power_w
+    );
+}
