@@ -143,3 +143,25 @@ fn pure_bending_has_plate_rigidity() {
     let u = pl.energy_at(&m.gauss, &w);
     assert!((u / expected - 1.0).abs() < 1e-3, "{u} vs {expected}");
 }
+
+/// von Kármán stiffening: bending with u = 0 stretches the mid-plane
+/// (ε_x ≈ ½ x0² ζ'² > 0); the in-plane coordinate u relaxes it by moving
+/// the tip rootward (u < 0), lowering U. Found by Newton on ∂U/∂u = 0.
+#[test]
+fn in_plane_mode_relaxes_bending_stretch() {
+    let m = vacuum_model();
+    let pl = m.plate;
+    let mut w = DofVec::zeros();
+    w[dof::ZETA1] = 0.05;
+    w[dof::ZETA2] = 0.15;
+    let u0 = pl.energy_at(&m.gauss, &w);
+    for _ in 0..20 {
+        let g = pl.gradient(&m.gauss, &w)[dof::U];
+        let k = pl.hessian(&m.gauss, &w)[(dof::U, dof::U)];
+        w[dof::U] -= g / k;
+    }
+    assert!(pl.gradient(&m.gauss, &w)[dof::U].abs() < 1e-9 * u0 / pl.span);
+    assert!(w[dof::U] < 0.0, "u* = {}", w[dof::U]);
+    let relaxed = pl.energy_at(&m.gauss, &w);
+    assert!(relaxed < u0, "{relaxed} vs {u0}");
+}
