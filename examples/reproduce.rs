@@ -83,8 +83,9 @@ impl Case {
         Case { params: p }
     }
 
-    fn with_steps(mut self, steps: usize) -> Case {
+    fn with_numerics(mut self, steps: usize, strips: usize) -> Case {
         self.params.numerics.steps_per_cycle = steps;
+        self.params.numerics.strips = strips;
         self
     }
 
@@ -452,6 +453,9 @@ struct BendEstimate {
     tip_angle: f64,
     /// E that makes the estimated tip angle equal to the target.
     e_for_target: f64,
+    /// First bending frequency of the cantilever plate over the drive
+    /// frequency, (1.875²/2π) √(D/(ρ_w h R⁴)) / f.
+    bending_frequency_ratio: f64,
 }
 
 fn bend_estimate(p: &Params, e: f64, lift: f64, target_deg: f64) -> BendEstimate {
@@ -472,6 +476,9 @@ fn bend_estimate(p: &Params, e: f64, lift: f64, target_deg: f64) -> BendEstimate
         tip_deflection,
         tip_angle,
         e_for_target: e * tip_angle / target_deg.to_radians(),
+        bending_frequency_ratio: 1.8751f64.powi(2) / (2.0 * PI)
+            * (rigidity / (w.density_kg_m3 * w.thickness_m * w.span_m.powi(4))).sqrt()
+            / p.drive.frequency_hz,
     }
 }
 
@@ -627,6 +634,61 @@ fn sweep_table(runs: &[Run], rigid: Option<&Metrics>, inertia: &Inertia) -> Stri
     s
 }
 
+/// The smallest swept k_φ from which on every compliant case runs and
+/// satisfies `pred`.
+fn threshold(runs: &[Run], pred: impl Fn(&Metrics) -> bool) -> String {
+    let mut from = None;
+    for r in runs.iter().rev().filter(|r| !r.case.is_rigid()) {
+        match r.ok() {
+            Some(m) if pred(m) => from = Some(r.case.k()),
+            _ => break,
+        }
+    }
+    from.map_or("none".into(), sci)
+}
+
+/// The swept k_φ whose L̄ exceeds the rigid thorax's, as a range.
+fn above_rigid(runs: &[Run], rigid: &Metrics) -> String {
+    let ks: Vec<f64> = runs
+        .iter()
+        .filter(|r| !r.case.is_rigid())
+        .filter(|r| r.ok().is_some_and(|m| m.lift > rigid.lift * 1.001))
+        .map(|r| r.case.k())
+        .collect();
+    match (ks.first(), ks.last()) {
+        (Some(a), Some(b)) if a == b => format!("k_φ = {}", sci(*a)),
+        (Some(a), Some(b)) => format!("k_φ from {} to {}", sci(*a), sci(*b)),
+        _ => "no k_φ".into(),
+    }
+}
+
+/// The compliant sweep cases with negative mean lift, and how their pitch
+/// phase compares with the rigid thorax's.
+fn negative_lift_text(runs: &[Run], rigid: Option<&Metrics>) -> String {
+    let neg: Vec<(f64, &Metrics)> = runs
+        .iter()
+        .filter(|r| !r.case.is_rigid())
+        .filter_map(|r| r.ok().map(|m| (r.case.k(), m)))
+        .filter(|(_, m)| m.lift < 0.0)
+        .collect();
+    if neg.is_empty() {
+        return String::new();
+    }
+    let ks: Vec<String> = neg.iter().map(|(k, _)| sci(*k)).collect();
+    let lags: Vec<String> = neg
+        .iter()
+        .map(|(_, m)| format!("{:.0}°", m.alpha_lag))
+        .collect();
+    format!(
+        "Suspicious: at k_φ = {} the mean lift is negative although φ_w follows the driver (amplitude ≥ {:.0}°); the pitch has switched phase \
+(α lag {} against {:.0}° for the rigid thorax), so the wing meets the air at a negative angle of attack over much of the stroke (at k_φ = 1e-2 α has the opposite sign to the rigid case's at mid-stroke, and the cycle loses the half-stroke symmetry) — a different periodic branch of the passive pitch.",
+        ks.join(", "),
+        neg.iter().map(|(_, m)| m.phi_w).fold(f64::INFINITY, f64::min),
+        lags.join(", "),
+        rigid.map_or(f64::NAN, |m| m.alpha_lag)
+    )
+}
+
 /// The sweep case that best reproduces the reported compliant/rigid ratios
 /// among the compliant cases that lag slightly.
 fn best_ratio_match<'a>(runs: &'a [Run], rigid: &Metrics) -> Option<(&'a Run, f64)> {
@@ -710,10 +772,14 @@ fn main() {
         Case::new(&bug, None, Thorax::Compliant(beetle_k)),
     ];
     let beetle_k_cases = k_cases(&bug, &[PRINTED_K_PHI, beetle_k]);
-    let step_cases = vec![
-        Case::new(&hawk, None, Thorax::Rigid).with_steps(2 * steps),
-        Case::new(&hawk, None, Thorax::Compliant(shipped_k)).with_steps(2 * steps),
-    ];
+    let strips = hawk.numerics.strips;
+    let step_cases: Vec<Case> = [(2 * steps, strips), (steps, 2 * strips)]
+        .iter()
+        .flat_map(|&(n, s)| {
+            [Thorax::Rigid, Thorax::Compliant(shipped_k)]
+                .map(|t| Case::new(&hawk, None, t).with_numerics(n, s))
+        })
+        .collect();
     let all: Vec<Case> = [
         main_cases,
         e_cases,
@@ -727,9 +793,10 @@ fn main() {
     let (hawk_runs, rest): (Vec<Run>, Vec<Run>) = runs
         .into_iter()
         .partition(|r| r.case.params.drive.frequency_hz == hawk.drive.frequency_hz);
-    let (step_runs, hawk_runs): (Vec<Run>, Vec<Run>) = hawk_runs
-        .into_iter()
-        .partition(|r| r.case.params.numerics.steps_per_cycle != steps);
+    let (step_runs, hawk_runs): (Vec<Run>, Vec<Run>) = hawk_runs.into_iter().partition(|r| {
+        let n = &r.case.params.numerics;
+        n.steps_per_cycle != steps || n.strips != strips
+    });
     let beetle_runs = rest;
 
     let h = |e: f64, t: Thorax| find(&hawk_runs, e, t);
@@ -950,18 +1017,32 @@ tip bending peaks near stroke reversal at about {REPORTED_TIP_BEND_DEG}° with T
     .unwrap();
     writeln!(
         w,
-        "Time-step check of the shipped case: at {} steps per cycle the rigid case gives L̄ = {}, P̄ = {} and the compliant case L̄ = {}, P̄ = {} (at {steps}: {:.5} N, {:.5} W and {:.5} N, {:.5} W).\n",
-        2 * steps,
-        step_runs.iter().find(|r| r.case.is_rigid()).and_then(Run::ok).map_or("failed".into(), |m| format!("{:.5} N", m.lift)),
-        step_runs.iter().find(|r| r.case.is_rigid()).and_then(Run::ok).map_or("failed".into(), |m| format!("{:.5} W", m.power)),
-        step_runs.iter().find(|r| !r.case.is_rigid()).and_then(Run::ok).map_or("failed".into(), |m| format!("{:.5} N", m.lift)),
-        step_runs.iter().find(|r| !r.case.is_rigid()).and_then(Run::ok).map_or("failed".into(), |m| format!("{:.5} W", m.power)),
-        sr.lift,
-        sr.power,
-        sc.lift,
-        sc.power
+        "Numerical check of the shipped case (file numerics: {strips} strips, {steps} steps per cycle):\n\n| numerics | rigid L̄ (N) | rigid P̄ (W) | compliant L̄ (N) | compliant P̄ (W) |\n|---|---|---|---|---|\n| file | {:.5} | {:.5} | {:.5} | {:.5} |",
+        sr.lift, sr.power, sc.lift, sc.power
     )
     .unwrap();
+    for (n, st) in [(2 * steps, strips), (steps, 2 * strips)] {
+        let pick = |rigid: bool| {
+            step_runs
+                .iter()
+                .find(|r| {
+                    let q = &r.case.params.numerics;
+                    r.case.is_rigid() == rigid && q.steps_per_cycle == n && q.strips == st
+                })
+                .and_then(Run::ok)
+                .map_or("failed | failed".to_string(), |m| {
+                    format!("{:.5} | {:.5}", m.lift, m.power)
+                })
+        };
+        writeln!(
+            w,
+            "| {st} strips, {n} steps | {} | {} |",
+            pick(true),
+            pick(false)
+        )
+        .unwrap();
+    }
+    writeln!(w).unwrap();
 
     // 2(i). E.
     writeln!(w, "## 2. The two doubtful printed values\n").unwrap();
@@ -976,7 +1057,7 @@ Linear theory is meaningless once w_tip/R is not small; it then only says how fa
     .unwrap();
     writeln!(
         w,
-        "| case | E | q inertial (N/m) | q aero (N/m) | D (N·m) | w_tip (m) | w_tip/R | tip angle | E for {REPORTED_TIP_BEND_DEG}° |\n|---|---|---|---|---|---|---|---|---|"
+        "| case | E | q inertial (N/m) | q aero (N/m) | D (N·m) | w_tip (m) | w_tip/R | tip angle | E for {REPORTED_TIP_BEND_DEG}° | f_bend/f |\n|---|---|---|---|---|---|---|---|---|---|"
     )
     .unwrap();
     for (name, e, est, span) in [
@@ -1006,23 +1087,29 @@ Linear theory is meaningless once w_tip/R is not small; it then only says how fa
         };
         writeln!(
             w,
-            "| {name} | {} | {:.3} | {:.3} | {:.3e} | {:.3e} | {:.3} | {angle} | {} |",
+            "| {name} | {} | {:.3} | {:.3} | {:.3e} | {:.3e} | {:.3} | {angle} | {} | {:.2} |",
             pa(e),
             est.q_inertial,
             est.q_aero,
             est.rigidity,
             est.tip_deflection,
             est.tip_deflection / span,
-            pa3(est.e_for_target)
+            pa3(est.e_for_target),
+            est.bending_frequency_ratio
         )
         .unwrap();
     }
     writeln!(
         w,
         "\nSo E = 1 MPa gives an estimated tip bend of {:.0} rad — the 1 mm plate would fold — and ~{REPORTED_TIP_BEND_DEG}° needs E ≈ {}: \
-the printed value read with GPa for MPa. The simulations agree (rigid thorax, shipped k_α and drive):\n",
+the printed value read with GPa for MPa. A second argument: at 1 MPa the plate's first bending frequency is {:.2} f, \
+so the drive shakes the wing above its own first bending resonance and the bend cannot be the small quasi-static deflection reported, while at {} it is {:.1} f and the bend is quasi-static. \
+The simulations agree (rigid thorax, shipped k_α and drive):\n",
         est_printed.tip_angle,
-        pa3(est_printed.e_for_target)
+        pa3(est_printed.e_for_target),
+        est_printed.bending_frequency_ratio,
+        pa(shipped_e),
+        est_shipped.bending_frequency_ratio
     )
     .unwrap();
     let e_rows: Vec<(&str, &Run)> = e_sweep.iter().map(|r| ("E sweep", *r)).collect();
@@ -1080,6 +1167,30 @@ A spring that lets the wing follow with a slight lag must be several times stiff
     )
     .unwrap();
     w.push_str(&sweep_table(&k_sweep, Some(sr), &inertia));
+    let compliant_ok = |runs: &[Run]| -> Vec<(f64, Metrics)> {
+        runs.iter()
+            .filter(|r| !r.case.is_rigid())
+            .filter_map(|r| r.ok().map(|m| (r.case.k(), m.clone())))
+            .collect()
+    };
+    let hawk_ok = compliant_ok(&k_sweep);
+    let arg = |v: &[(f64, Metrics)], f: &dyn Fn(&Metrics) -> f64| -> (f64, f64) {
+        v.iter()
+            .map(|(k, m)| (*k, f(m)))
+            .max_by(|a, b| a.1.total_cmp(&b.1))
+            .unwrap_or((f64::NAN, f64::NAN))
+    };
+    let primary = arg(&hawk_ok, &|m| m.phi_w);
+    let beyond: Vec<(f64, Metrics)> = hawk_ok
+        .iter()
+        .filter(|(k, _)| *k > 2.0 * primary.0)
+        .cloned()
+        .collect();
+    let third = arg(&beyond, &|m| m.phi_w_h3);
+    let dip = {
+        let (k, neg) = arg(&beyond, &|m| -m.lift);
+        (k, -neg / sr.lift)
+    };
     let resonances = |inr: &Inertia| -> String {
         [1.0, 3.0, 5.0, 7.0]
             .iter()
@@ -1094,19 +1205,34 @@ A spring that lets the wing follow with a slight lag must be several times stiff
         w,
         "\nf_φ/f is φ_w's natural frequency on the spring, √(k_φ/I)/(2πf), with I_a and I (the true value lies between, as the added mass varies with pitch). \
 The drive's harmonic φ excites φ_w at f, but the aerodynamic torque on φ_w (drag ∝ |V|V) and the pitch coupling also contain 3f, 5f, …, so φ_w resonates where \
-k_φ ≈ I (2π n f)² — N·m/rad for {}. \
-The sweep shows exactly that: the primary resonance (largest φ_w amplitude, lag through 90°) near k_φ ≈ 2–3e-3; a band 1.5e-2–2.5e-2 where the third harmonic of φ_w rises and L̄, P̄ dip well below the rigid values; \
-smaller wiggles near the fifth harmonic (4e-2–7e-2); and a smooth approach to the rigid limit from 0.1 up (MODEL.md §5 requires that). \
+k_φ ≈ I (2π n f)², in N·m/rad {}. \
+The sweep shows that: the primary resonance (largest φ_w amplitude, {:.1}° at k_φ = {}, lag passing through 90°); the third harmonic of φ_w peaking at {:.1}° at k_φ = {}, \
+in the band where L̄ and P̄ dip well below the rigid values (lowest L̄/L̄_rigid {:.3} at k_φ = {}); smaller wiggles near the fifth harmonic; and a smooth approach to the rigid limit at large k_φ (MODEL.md §5 requires that). \
 The results are therefore not monotonic in k_φ, and an optimizer over k_φ ∈ [3e-3, 0.3] (the shipped `[optimize]` range) sees a rugged objective.\n",
-        resonances(&inertia)
+        resonances(&inertia),
+        primary.1,
+        sci(primary.0),
+        third.1,
+        sci(third.0),
+        dip.1,
+        sci(dip.0),
     )
     .unwrap();
     writeln!(
         w,
-        "Which k_φ is meant: every k_φ ≳ 1e-2 gives \"a slight lag\" (< {SLIGHT_LAG_DEG}°) and L̄ at or below the rigid value for k_φ ≳ 1.5e-2; \
-k_φ ≤ 1.2e-2 raises L̄ above the rigid value (the wing overshoots the driver), the opposite of the report. \
-The shipped 3e-2 (the printed value ×100, a unit slip of the kind that turned GPa into MPa) gives the reported signs of every change but only about a third of their size, \
-and its pitching is delayed but not smaller. {}\n",
+        "Which k_φ is meant: every k_φ ≥ {} in the sweep gives \"a slight lag\" (< {SLIGHT_LAG_DEG}°), and L̄ stays at or below the rigid value for every k_φ ≥ {}; \
+{} raise L̄ above the rigid value (near the primary resonance the wing overshoots the driver), the opposite of the report, and below that the wing barely moves. \
+The shipped {} (the printed value ×100, a unit slip of the kind that turned GPa into MPa) gives the reported signs of the lift and power changes but only {:.0} % and {:.0} % of their size, \
+and its pitching is delayed ({:+.1}°) and {} ({:+.1}°). {}\n",
+        threshold(&k_sweep, |m| m.lag.abs() < SLIGHT_LAG_DEG),
+        threshold(&k_sweep, |m| m.lift <= sr.lift * 1.001),
+        above_rigid(&k_sweep, sr),
+        sci(shipped_k),
+        100.0 * (1.0 - ratio_l) / (1.0 - REPORTED_LIFT_N.1 / REPORTED_LIFT_N.0),
+        100.0 * (1.0 - ratio_p) / (1.0 - REPORTED_POWER_W.1 / REPORTED_POWER_W.0),
+        sc.alpha_lag - sr.alpha_lag,
+        if sc.alpha < sr.alpha { "smaller" } else { "not smaller" },
+        sc.alpha - sr.alpha,
         match best {
             Some((r, _)) => {
                 let m = r.ok().expect("ran");
@@ -1151,9 +1277,10 @@ The beetle wing's inertial stiffness is I ω² = {:.2e} N·m/rad ({:.2e} with ad
     writeln!(
         w,
         "\nThe printed k_φ again leaves the wing nearly still{}; the shipped reading follows the driver with a {:.1}° lag. \
-The printed E = {} gives the beetle wing {:.0}° of tip bending and {:.0}° of tip twist amplitude (the static estimate above calls it far too soft too, but MODEL.md does not flag it and the paper's validation is about this flexible wing, so it stays as printed). \
-The k_φ sweep of the beetle is rougher than the hawkmoth's: the smoothed-triangle drive (K = {}) is rich in odd harmonics, and I (2π n f)² = {} N·m/rad. \
-Several compliant cases have no periodic state; one of them (where the plain march reaches a mismatch below 1e-7) is a failure of the periodic-state accelerator, not of the physics, and is marked as such in its note.\n",
+The printed E = {} gives the beetle wing {:.0}° of tip bending and {:.0}° of tip twist amplitude (the static estimate above puts this wing deep in the nonlinear range too; MODEL.md does not flag the value, so it stays as printed, but it deserves the same scrutiny as the hawkmoth's E). \
+The k_φ sweep of the beetle is rougher than the hawkmoth's: the smoothed-triangle drive (K = {}) is rich in odd harmonics, and I (2π n f)² is, in N·m/rad, {}. \
+Several compliant cases have no periodic state; where the plain march does reach the tolerance, the failure is the periodic-state accelerator's, not the physics', and its note says so. \
+{}\n",
         if beetle_printed.ok().is_none() {
             " (and here without a periodic state)"
         } else {
@@ -1164,7 +1291,8 @@ Several compliant cases have no periodic state; one of them (where the plain mar
         beetle_rigid.ok().map_or(f64::NAN, |m| m.bend),
         beetle_rigid.ok().map_or(f64::NAN, |m| m.twist),
         bug.drive.triangle_k,
-        resonances(&beetle_inertia)
+        resonances(&beetle_inertia),
+        negative_lift_text(&beetle_sweep, beetle_rigid.ok())
     )
     .unwrap();
     let beetle_rigid_m = beetle_rigid.ok();
@@ -1200,9 +1328,10 @@ Plausible reasons, none of which we adjust:\n",
     );
     writeln!(
         w,
-        "1. **Normal-force coefficient.** C_N(α_e) = 2π AR sin α_e/(2 + √(AR² + 4)) with AR = R/c = {:.1} gives C_N(90°) = {:.2} and C_rot = C_N(90°). \
-The force is normal to the plate, so its drag share is C_N cos(AoA); at our mid-stroke angle of attack (90° − |α| = {:.0}°) a normal-force model without a separate leading-edge suction or \
-a saturating C_N(α) charges a lot of drag per unit lift. If the paper evaluates AR for the wing pair (2R/c) or uses a different fit, both L̄ and P̄ move.\n\
+        "1. **Normal-force model.** Every translational force is normal to the plate, so its drag-to-lift ratio is tan(AoA) — {:.2} at our mid-stroke angle of attack \
+(90° − |α| = {:.0}°) — with no leading-edge suction to reduce it, and C_N(α_e) = 2π AR sin α_e/(2 + √(AR² + 4)) with AR = R/c = {:.1} (C_N(90°) = {:.2}, also C_rot) sets its size. \
+We spend P̄/L̄ = {:.1} W/N against the paper's {:.1} W/N. A lower mid-stroke angle of attack in the paper's solution, a different C_N fit, or AR taken for the wing pair \
+(2R/c, C_N(90°) = {:.2}) would each move both L̄ and P̄.\n\
 2. **Passive pitch.** With k_α = 5e-4 N·m/rad the wing pitches by ±{:.0}° and reaches mid-stroke at an angle of attack of about {:.0}°; P̄ depends strongly on that angle, which in turn depends on the pitch inertia and \
 the rotational damping term (−½ρ C_rot Ω² c³/3, centred at 3c/4). Its mean lift share is small ({:.4} N) but it dissipates power on every pitch reversal.\n\
 3. **Added mass.** The added-mass terms are in the implicit system (MODEL.md §4); they hardly dissipate on average but they shift the pitch dynamics and the φ_w resonances \
@@ -1210,19 +1339,30 @@ the rotational damping term (−½ρ C_rot Ω² c³/3, centred at 3c/4). Its mea
 4. **Clarified position field.** MODEL.md §2 reads Eq. 2 with the stretched position (1 + u/R)x0 and R_x(η) twist in the sense of R_α; as printed the paper's field would let bending move nothing at u = 0. \
 If the paper's code used its printed field, its bending/twist coupling to the aerodynamics differs from ours; this also bears on the timing of the bending peak.\n\
 5. **Power convention.** We report net power (negative work recovered) as the paper does; without recovery P̄₊ is {:.4} W (rigid), so the convention explains at most {:.0} % here.\n\
-6. **Tip-bending timing.** Our tip bend is quasi-static (first bending mode far above f at 1 GPa) and follows the larger of two loads: the inertial load at stroke reversal, when the plate is upright \
+6. **Tip-bending timing.** Our tip bend is quasi-static (first bending frequency {:.1} f at {}) and follows the larger of two loads: the inertial load at stroke reversal, when the plate is upright \
 and the flapping acceleration is largest, and the aerodynamic normal load at mid-stroke. Our bend at reversal is {:.2}° (the inertial part of the static estimate of §2(i) is {:.2}° for the uniform tip-value load, {:.2}° for the true linearly growing load) \
 and the mid-stroke aerodynamic bend {:.2}°; both scale as 1/E, so no E moves the peak to reversal. A bend peak near reversal, as reported, means the paper's aerodynamic normal load is smaller \
 relative to the inertial one — consistent with its lower P̄.\n",
+        sr.midstroke_aoa.to_radians().tan(),
+        sr.midstroke_aoa,
         hawk.wing.span_m / hawk.wing.chord_m,
         aero.normal_coefficient(PI / 2.0),
-        sr.midstroke_aoa,
+        sr.power / sr.lift,
+        REPORTED_POWER_W.0 / REPORTED_LIFT_N.0,
+        flapopt::physics::aero::Aero::new(
+            hawk.air.density_kg_m3,
+            hawk.wing.chord_m,
+            2.0 * hawk.wing.span_m / hawk.wing.chord_m
+        )
+        .normal_coefficient(PI / 2.0),
         sr.alpha,
         sr.midstroke_aoa,
         lr,
         inertia.with_added_mass / inertia.structural,
         sr.power_pos,
         100.0 * (sr.power_pos / sr.power - 1.0),
+        est_shipped.bending_frequency_ratio,
+        pa(shipped_e),
         sr.bend_at_reversal,
         inertial_bend,
         inertial_bend * 11.0 / 15.0,
