@@ -99,13 +99,6 @@ pub fn steady_state(model: &Model, set: &PeriodicSettings) -> Result<Periodic, P
     let mut reached: Option<DVector<f64>> = None;
     for cycle in 1..=set.max_cycles {
         let (w0, wd0) = scale.unpack(&x);
-        if std::env::var("PDBG").is_ok() {
-            eprintln!(
-                "cycle {cycle} start {:.3e} reached {}",
-                x.transpose(),
-                reached.is_some()
-            );
-        }
         let c = match run(model, &nm, set.steps_per_cycle, &w0, &wd0, &mut stats) {
             Ok(c) => c,
             Err(error) => match reached.take() {
