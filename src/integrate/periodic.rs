@@ -25,6 +25,11 @@ use crate::simulate::Stats;
 /// cycle-start mismatch.
 const MAX_EXTRAPOLATION: f64 = 10.0;
 
+/// Cycles without a new smallest mismatch before the mixing is restarted.
+const STALL_CYCLES: usize = 8;
+/// Plain cycles marched after a stall, before mixing resumes.
+const PLAIN_CYCLES: usize = 4;
+
 /// Periodic-search settings.
 #[derive(Clone, Copy, Debug)]
 pub struct PeriodicSettings {
@@ -97,6 +102,7 @@ pub fn steady_state(model: &Model, set: &PeriodicSettings) -> Result<Periodic, P
     // The end state of the last completed cycle: a state the wing really
     // reaches, to fall back on when a mixed start state fails.
     let mut reached: Option<DVector<f64>> = None;
+    let (mut best, mut since_best, mut plain_left) = (f64::INFINITY, 0, 0);
     for cycle in 1..=set.max_cycles {
         let (w0, wd0) = scale.unpack(&x);
         let c = match run(model, &nm, set.steps_per_cycle, &w0, &wd0, &mut stats) {
@@ -119,10 +125,27 @@ pub fn steady_state(model: &Model, set: &PeriodicSettings) -> Result<Periodic, P
         if residual <= set.tol {
             return Ok(Periodic { cycle: c, stats });
         }
+        if residual < best {
+            best = residual;
+            since_best = 0;
+        } else {
+            since_best += 1;
+        }
+        // Stalled mixing: forget the memory and march plainly for a while.
+        if since_best >= STALL_CYCLES {
+            anderson = Anderson::new(NDOF);
+            plain_left = PLAIN_CYCLES;
+            since_best = 0;
+            best = residual;
+        }
         x = match set.acceleration {
             Acceleration::None => g.clone(),
-            // One plain cycle first: from rest the map is far from linear.
-            Acceleration::Anderson if cycle == 1 => g.clone(),
+            // Plain cycles first (from rest the map is far from linear) and
+            // after a stall.
+            Acceleration::Anderson if cycle == 1 || plain_left > 0 => {
+                plain_left = plain_left.saturating_sub(1);
+                g.clone()
+            }
             Acceleration::Anderson => {
                 let next = anderson.next(&x, &g);
                 // Distrust extrapolations far beyond the current mismatch.
