@@ -132,6 +132,14 @@ pub struct Numerics {
     /// Periodic-state solver.
     #[serde(default = "default_acceleration")]
     pub acceleration: Acceleration,
+    /// Cycles marched from a perturbed periodic state to test its stability
+    /// (0 skips the test).
+    #[serde(default = "default_stability_cycles")]
+    pub stability_cycles: usize,
+}
+
+fn default_stability_cycles() -> usize {
+    3
 }
 
 fn default_quadrature_points() -> usize {
@@ -150,6 +158,7 @@ impl Default for Numerics {
             periodic_tol: 1e-7,
             quadrature_points: default_quadrature_points(),
             acceleration: default_acceleration(),
+            stability_cycles: default_stability_cycles(),
         }
     }
 }
@@ -260,6 +269,7 @@ impl Params {
         )?;
         at_least("numerics.max_cycles", n.max_cycles, 1, 1_000_000)?;
         at_least("numerics.quadrature_points", n.quadrature_points, 2, 64)?;
+        at_least("numerics.stability_cycles", n.stability_cycles, 0, 1000)?;
         if !(n.periodic_tol.is_finite() && n.periodic_tol > 0.0 && n.periodic_tol < 1.0) {
             return Err(ParamError::new(
                 "numerics.periodic_tol",

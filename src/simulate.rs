@@ -34,6 +34,9 @@ pub struct Stats {
     /// Steps per cycle actually used (the requested number, doubled once or
     /// twice when Newton–Raphson failed at it; see [`simulate_model`]).
     pub steps_per_cycle: usize,
+    /// Estimated growth per cycle of a small perturbation of the periodic
+    /// state (largest Floquet multiplier modulus); > 1 means unstable.
+    pub orbit_growth: f64,
     /// Scaled cycle-start mismatch ‖X(T) − X(0)‖ of the final cycle.
     pub periodic_residual: f64,
 }
@@ -104,6 +107,8 @@ pub enum SimError {
         iterations: usize,
         residual: f64,
     },
+    #[error("only unstable periodic states within {cycles} cycles (a perturbation grows {growth:.2}x per cycle): the wing does not settle")]
+    Unstable { cycles: usize, growth: f64 },
     #[error("no periodic state within {cycles} cycles (cycle-start mismatch {residual:.3e}, tolerance {tol:.1e})")]
     NotPeriodic {
         cycles: usize,
@@ -126,6 +131,7 @@ pub fn settings(params: &Params) -> PeriodicSettings {
         max_cycles: n.max_cycles,
         tol: n.periodic_tol,
         acceleration: n.acceleration,
+        stability_cycles: n.stability_cycles,
     }
 }
 
@@ -142,6 +148,9 @@ pub fn simulate_model(model: &Model, set: &PeriodicSettings) -> Result<SimResult
             Ok(mut p) => {
                 p.stats.steps_per_cycle = attempt.steps_per_cycle;
                 return Ok(reduce(p.cycle.series, p.stats, model.drive.frequency));
+            }
+            Err(PeriodicError::Unstable { cycles, growth }) => {
+                return Err(SimError::Unstable { cycles, growth })
             }
             Err(PeriodicError::NotPeriodic { cycles, residual }) => {
                 return Err(SimError::NotPeriodic {

@@ -10,6 +10,15 @@
 //! u included, by Anderson mixing of the cycle-start states. Both integrate
 //! the same equations with the same Newmark steps; only the start state of
 //! each cycle differs, and `tests/periodic.rs` shows L̄ and P̄ agree.
+//!
+//! Mixing can also converge to an unstable periodic state, which the wing
+//! would leave. Every converged state is therefore probed: a small
+//! perturbation is marched a few cycles ([`orbit_growth`]); if it grows, the
+//! search starts again from rest with plain marching, which can only settle
+//! on a stable state. If none is found, the error says that only unstable
+//! periodic states exist. Strongly nonlinear wings (e.g. the beetle case,
+//! bending ~40°) can have several stable periodic states; the one reported is
+//! the one this search reaches.
 
 use nalgebra::DVector;
 
@@ -30,6 +39,9 @@ const STALL_CYCLES: usize = 8;
 /// Plain cycles marched after a stall, before mixing resumes.
 const PLAIN_CYCLES: usize = 4;
 
+/// After an unstable periodic state, march plainly for the rest of the search.
+const PLAIN_AFTER_UNSTABLE: usize = usize::MAX;
+
 /// Periodic-search settings.
 #[derive(Clone, Copy, Debug)]
 pub struct PeriodicSettings {
@@ -37,13 +49,80 @@ pub struct PeriodicSettings {
     pub max_cycles: usize,
     pub tol: f64,
     pub acceleration: Acceleration,
+    /// Plain cycles marched from a perturbed periodic state to estimate its
+    /// stability (0: skip).
+    pub stability_cycles: usize,
+}
+
+/// Largest accepted growth per cycle of the stability probe (a margin above
+/// the neutral ρ = 1 for estimation noise).
+pub const STABLE_GROWTH: f64 = 1.2;
+
+/// Size of the stability probe's perturbation (scaled units).
+const PROBE: f64 = 1e-5;
+
+/// Growth per cycle of a small perturbation of the periodic state x*:
+/// with d_j = ‖Φʲ(x* + δ) − x*‖, ρ = (d_k / d_1)^(1/(k−1)), an estimate of
+/// the largest Floquet multiplier's modulus (the first cycle is skipped: in
+/// the scaled norm a displacement of a stiff mode reappears as a much larger
+/// rate, which is no growth). ρ > 1: the orbit is unstable, the wing does
+/// not settle on it. The probe δ has every component ±PROBE. Returns NaN if
+/// a probe cycle fails.
+fn orbit_growth(
+    model: &Model,
+    nm: &Newmark,
+    set: &PeriodicSettings,
+    scale: &Scale,
+    x_star: &DVector<f64>,
+    stats: &mut Stats,
+) -> f64 {
+    // The undamped in-plane mode u is neutral by construction and says
+    // nothing about the flight: it is neither perturbed nor measured.
+    let in_plane = |i: usize| i % NDOF == dof::U;
+    let delta = DVector::from_fn(x_star.len(), |i, _| match (in_plane(i), i % 2) {
+        (true, _) => 0.0,
+        (false, 0) => PROBE,
+        _ => -PROBE,
+    });
+    let dist = |x: &DVector<f64>| {
+        (x - x_star)
+            .iter()
+            .enumerate()
+            .filter(|(i, _)| !in_plane(*i))
+            .fold(0.0, |m: f64, (_, v)| m.max(v.abs()))
+    };
+    let mut x = x_star + &delta;
+    let mut first = f64::NAN;
+    for j in 1..=set.stability_cycles.max(2) {
+        let (w0, wd0) = scale.unpack(&x);
+        match run(model, nm, set.steps_per_cycle, &w0, &wd0, stats) {
+            Ok(c) => x = scale.pack(&c.end.w, &c.end.wd),
+            Err(_) => return f64::NAN,
+        }
+        if j == 1 {
+            first = dist(&x);
+        }
+    }
+    let k = set.stability_cycles.max(2);
+    (dist(&x) / first).powf(1.0 / (k - 1) as f64)
 }
 
 /// Why no periodic state was found.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum PeriodicError {
-    Step { cycle: usize, error: CycleError },
-    NotPeriodic { cycles: usize, residual: f64 },
+    Step {
+        cycle: usize,
+        error: CycleError,
+    },
+    NotPeriodic {
+        cycles: usize,
+        residual: f64,
+    },
+    /// Only unstable periodic states were found (growth per cycle).
+    Unstable {
+        cycles: usize,
+        growth: f64,
+    },
 }
 
 /// The converged cycle (started from the periodic state) and the counters.
@@ -96,13 +175,15 @@ pub fn steady_state(model: &Model, set: &PeriodicSettings) -> Result<Periodic, P
     let (mut w, mut wd) = (DofVec::zeros(), DofVec::zeros());
     let d0 = model.driver(0.0);
     model.prescribe(&d0, &mut w, &mut wd, &mut DofVec::zeros());
-    let mut x = scale.pack(&w, &wd);
+    let rest = scale.pack(&w, &wd);
+    let mut x = rest.clone();
     let mut anderson = Anderson::new(NDOF);
     let mut residual = f64::INFINITY;
     // The end state of the last completed cycle: a state the wing really
     // reaches, to fall back on when a mixed start state fails.
     let mut reached: Option<DVector<f64>> = None;
     let (mut best, mut since_best, mut plain_left) = (f64::INFINITY, 0, 0);
+    let mut unstable = None;
     for cycle in 1..=set.max_cycles {
         let (w0, wd0) = scale.unpack(&x);
         let c = match run(model, &nm, set.steps_per_cycle, &w0, &wd0, &mut stats) {
@@ -123,7 +204,24 @@ pub fn steady_state(model: &Model, set: &PeriodicSettings) -> Result<Periodic, P
         residual = (&g - &x).amax();
         stats.periodic_residual = residual;
         if residual <= set.tol {
-            return Ok(Periodic { cycle: c, stats });
+            if set.stability_cycles == 0 {
+                return Ok(Periodic { cycle: c, stats });
+            }
+            let growth = orbit_growth(model, &nm, set, &scale, &g, &mut stats);
+            stats.orbit_growth = growth;
+            if growth <= STABLE_GROWTH {
+                return Ok(Periodic { cycle: c, stats });
+            }
+            // An unstable periodic state (the mixing can converge to one):
+            // the wing would leave it. Start again from rest and march
+            // plainly, as the wing itself would, to a stable state if any.
+            unstable = Some(growth);
+            anderson = Anderson::new(NDOF);
+            plain_left = PLAIN_AFTER_UNSTABLE;
+            (best, since_best) = (f64::INFINITY, 0);
+            x = rest.clone();
+            reached = None;
+            continue;
         }
         if residual < best {
             best = residual;
@@ -134,7 +232,7 @@ pub fn steady_state(model: &Model, set: &PeriodicSettings) -> Result<Periodic, P
         // Stalled mixing: forget the memory and march plainly for a while.
         if since_best >= STALL_CYCLES {
             anderson = Anderson::new(NDOF);
-            plain_left = PLAIN_CYCLES;
+            plain_left = plain_left.max(PLAIN_CYCLES);
             since_best = 0;
             best = residual;
         }
@@ -159,8 +257,14 @@ pub fn steady_state(model: &Model, set: &PeriodicSettings) -> Result<Periodic, P
         };
         reached = Some(g);
     }
-    Err(PeriodicError::NotPeriodic {
-        cycles: set.max_cycles,
-        residual,
+    Err(match unstable {
+        Some(growth) => PeriodicError::Unstable {
+            cycles: set.max_cycles,
+            growth,
+        },
+        None => PeriodicError::NotPeriodic {
+            cycles: set.max_cycles,
+            residual,
+        },
     })
 }
