@@ -143,3 +143,41 @@ fn pure_bending_has_plate_rigidity() {
     let u = pl.energy_at(&m.gauss, &w);
     assert!((u / expected - 1.0).abs() < 1e-3, "{u} vs {expected}");
 }
+
+/// The fast residual (projected kinematics, one force and moment per strip)
+/// agrees with the term-by-term reference built from the full Jacobian
+/// columns, in air and in vacuum, at a generic state and at rest.
+#[test]
+fn fast_forces_match_reference() {
+    let (w, wd, wdd) = state();
+    let mut p = hawkmoth();
+    p.wing.root_offset_m = 0.005;
+    let air = Model::new(&p).unwrap();
+    let d = Driver {
+        phi: 0.3,
+        phid: 50.0,
+        phidd: -1e3,
+    };
+    for m in [&air, &vacuum_model()] {
+        for (w, wd, wdd) in [
+            (w, wd, wdd),
+            (w, DofVec::zeros(), wdd),
+            (w * 0.0, wd, wdd * 0.0),
+        ] {
+            let f = m.forces(&d, &w, &wd, &wdd);
+            let r = m.forces_reference(&d, &w, &wd, &wdd);
+            let close = |a: &DofVec, b: &DofVec| (a - b).amax() <= 1e-12 * b.amax() + 1e-300;
+            assert!(
+                close(&f.inertial, &r.inertial),
+                "{} vs {}",
+                f.inertial,
+                r.inertial
+            );
+            assert!(close(&f.aero, &r.aero), "{} vs {}", f.aero, r.aero);
+            assert!(close(&f.residual, &r.residual));
+            for (a, b) in f.lift.iter().zip(&r.lift) {
+                assert!((a - b).abs() <= 1e-12 * b.abs() + 1e-300, "{a} vs {b}");
+            }
+        }
+    }
+}

@@ -83,17 +83,25 @@ impl Aero {
     /// The six terms of the table, in the order of [`term`].
     pub fn forces(&self, m: &StripMotion) -> [Term; 6] {
         let (rho, c) = (self.rho, self.chord);
-        let alpha_e = m.v.abs().atan2(m.u.abs());
+        // α_e = atan2(|V|, |U|), via the one-argument arctangent of a ratio ≤ 1.
+        let (va, ua) = (m.v.abs(), m.u.abs());
+        let alpha_e = if va <= ua {
+            if ua > 0.0 {
+                (va / ua).atan()
+            } else {
+                0.0
+            }
+        } else {
+            0.5 * PI - (ua / va).atan()
+        };
         let c_rot = self.cn_factor; // C_N(π/2)
         let uo = m.u * m.omega;
+        // sin α_e = |V| / √(U² + V²) (saves evaluating the sine).
+        let q = m.u * m.u + m.v * m.v;
+        let sin_ae = if q > 0.0 { m.v.abs() / q.sqrt() } else { 0.0 };
         [
             Term {
-                force: -sgn(m.v)
-                    * 0.5
-                    * rho
-                    * (m.u * m.u + m.v * m.v)
-                    * self.normal_coefficient(alpha_e)
-                    * c,
+                force: -sgn(m.v) * 0.5 * rho * q * (self.cn_factor * sin_ae) * c,
                 xi: alpha_e / PI * c,
             },
             Term {

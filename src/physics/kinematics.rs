@@ -163,6 +163,187 @@ impl Kin {
     }
 }
 
+/// The shape state of one station, shared by the fast projections below
+/// ([`Local::normal`] for the aerodynamics, [`Local::accel`] and
+/// [`Local::project`] for the inertia). They use the structure of J instead
+/// of forming its 14 columns: with m = p1 × e_n = B e_x = (cos ζ, 0, sin ζ),
+///
+/// J0 ẅ = ω̇_a × p0 + ∂p0/∂s s̈ + ∂p0/∂ζ ζ̈,  J1 ẅ = ω̇_a × p1 + e_n η̈ + ∂p1/∂ζ ζ̈,
+///
+/// (ω̇_a = φ̈_w a + α̈ e_x) and for any body vectors b0, b1
+///
+/// J0ᵀb0 + J1ᵀb1 = [a·c, c_x, N1 e_n·b1, N2 e_n·b1, ∂p0/∂s·b0/R, N1 d, N2 d],
+/// c = p0×b0 + p1×b1, d = ∂p0/∂ζ·b0 + ∂p1/∂ζ·b1.
+///
+/// The normal projections simplify further because ∂p0/∂s ⟂ e_n, ∂p1/∂ζ ⟂ e_n
+/// and ∂p0/∂ζ·e_n = s x0 cos η (see [`Local::normal`]). `tests` check all of
+/// them against [`kin`].
+#[derive(Clone, Copy, Debug)]
+pub struct Local {
+    x0: f64,
+    inv_span: f64,
+    nn: [f64; 2],
+    /// s = 1 + u/R and its rate.
+    s: f64,
+    sd: f64,
+    etad: f64,
+    zetad: f64,
+    se: f64,
+    ce: f64,
+    p0: Vec3,
+    p1: Vec3,
+    n: Vec3,
+    /// m = p1 × e_n.
+    m: Vec3,
+    /// ∂p0/∂ζ, ∂p0/∂s, ∂p1/∂ζ.
+    p0_z: Vec3,
+    p0_s: Vec3,
+    p1_z: Vec3,
+    /// Shape rates ṗ0, ṗ1 (frame rotation excluded).
+    p0d: Vec3,
+    p1d: Vec3,
+}
+
+/// The normal-direction kinematics one aerodynamic strip needs.
+#[derive(Clone, Copy, Debug)]
+pub struct NormalKin {
+    /// J0ᵀe_n and J1ᵀe_n.
+    pub j0n: DofVec,
+    pub j1n: DofVec,
+    /// V = e_n·v_LE, U = e_c·v_LE = −p1·v_LE, Ω = e_n·ė_c = −e_n·ṗ1.
+    pub v: f64,
+    pub u: f64,
+    pub omega: f64,
+    /// e_n·κ0 and e_n·κ1 (so A = e_n·κ0 + J0ᵀe_n·ẅ, Ω̇_n = −e_n·κ1 − J1ᵀe_n·ẅ).
+    pub k0n: f64,
+    pub k1n: f64,
+    /// e_n·a, the normal's lift component.
+    pub up: f64,
+}
+
+impl Local {
+    pub fn new(g: &Geom, st: &Station, w: &DofVec, wd: &DofVec) -> Local {
+        let nn = st.shape.n;
+        let x0 = st.x0;
+        let eta = nn[0] * w[dof::ETA1] + nn[1] * w[dof::ETA2];
+        let zeta = nn[0] * w[dof::ZETA1] + nn[1] * w[dof::ZETA2];
+        let s = 1.0 + w[dof::U] / g.span;
+        let etad = nn[0] * wd[dof::ETA1] + nn[1] * wd[dof::ETA2];
+        let zetad = nn[0] * wd[dof::ZETA1] + nn[1] * wd[dof::ZETA2];
+        let sd = wd[dof::U] / g.span;
+        let (se, ce) = super::sin_cos(eta);
+        let (sz, cz) = super::sin_cos(zeta);
+        let m = Vec3::new(cz, 0.0, sz);
+        let p0 = Vec3::new(g.root_offset + s * x0 * cz, 0.0, s * x0 * sz);
+        let p1 = Vec3::new(-sz * se, ce, cz * se);
+        let n = Vec3::new(-sz * ce, -se, cz * ce);
+        let p0_z = Vec3::new(-s * x0 * sz, 0.0, s * x0 * cz);
+        let p0_s = x0 * m;
+        let p1_z = -se * m;
+        Local {
+            x0,
+            inv_span: 1.0 / g.span,
+            nn,
+            s,
+            sd,
+            etad,
+            zetad,
+            se,
+            ce,
+            p0,
+            p1,
+            n,
+            m,
+            p0_z,
+            p0_s,
+            p1_z,
+            p0d: p0_z * zetad + p0_s * sd,
+            p1d: n * etad + p1_z * zetad,
+        }
+    }
+
+    /// Normal projections for the aerodynamics. With c0 = p0 × e_n:
+    /// J0ᵀe_n = [a·c0, c0_x, 0, 0, 0, N1 s x0 cos η, N2 s x0 cos η],
+    /// J1ᵀe_n = [a·m, m_x, N1, N2, 0, 0, 0],
+    /// V = ω·c0 + s x0 cos η ζ̇, U = −ω·(p0×p1) − s x0 sin η ζ̇, Ω = −ω·m − η̇,
+    /// e_n·κ0 = ω̇_v·c0 + (ω·e_n)(ω·p0) − |ω|² e_n·p0 + 2ω·(ṗ0×e_n) + 2 x0 cos η ζ̇ ṡ,
+    /// e_n·κ1 = ω̇_v·m + (ω·e_n)(ω·p1) + 2 sin η ζ̇ ω·p1 − sin η cos η ζ̇².
+    pub fn normal(&self, fr: &Frame) -> NormalKin {
+        let (nn, n, om) = (self.nn, self.n, fr.omega);
+        let c0 = self.p0.cross(&n);
+        let sxc = self.s * self.x0 * self.ce;
+        let j0n = DofVec::from([fr.a.dot(&c0), c0.x, 0.0, 0.0, 0.0, nn[0] * sxc, nn[1] * sxc]);
+        let j1n = DofVec::from([fr.a.dot(&self.m), self.m.x, nn[0], nn[1], 0.0, 0.0, 0.0]);
+        let om_n = om.dot(&n);
+        let om_p1 = om.dot(&self.p1);
+        let zd = self.zetad;
+        NormalKin {
+            j0n,
+            j1n,
+            v: om.dot(&c0) + sxc * zd,
+            u: -om.dot(&self.p0.cross(&self.p1)) - self.s * self.x0 * self.se * zd,
+            omega: -om.dot(&self.m) - self.etad,
+            k0n: fr.omega_dot_vel.dot(&c0) + om_n * om.dot(&self.p0)
+                - om.norm_squared() * n.dot(&self.p0)
+                + 2.0 * om.dot(&self.p0d.cross(&n))
+                + 2.0 * self.x0 * self.ce * zd * self.sd,
+            k1n: fr.omega_dot_vel.dot(&self.m) + om_n * om_p1 + 2.0 * self.se * zd * om_p1
+                - self.se * self.ce * zd * zd,
+            up: n.dot(&fr.a),
+        }
+    }
+
+    /// Full body-frame accelerations (J0 ẅ + κ0, J1 ẅ + κ1).
+    pub fn accel(&self, fr: &Frame, wdd: &DofVec) -> (Vec3, Vec3) {
+        let nn = self.nn;
+        let om = fr.omega;
+        let om_dot = fr.omega_dot_vel + wdd[dof::PHI_W] * fr.a + wdd[dof::ALPHA] * Vec3::x();
+        let etadd = nn[0] * wdd[dof::ETA1] + nn[1] * wdd[dof::ETA2];
+        let zetadd = nn[0] * wdd[dof::ZETA1] + nn[1] * wdd[dof::ZETA2];
+        let sdd = wdd[dof::U] * self.inv_span;
+        let (zd, sd, ed) = (self.zetad, self.sd, self.etad);
+        let x0 = self.x0;
+        let s = self.s;
+        // Second shape derivatives, with m_ζ = ∂m/∂ζ = (−sin ζ, 0, cos ζ):
+        // ∂²p0/∂ζ² = −s x0 m, ∂²p0/∂ζ∂s = x0 m_ζ,
+        // ∂²p1/∂η² = −p1, ∂²p1/∂η∂ζ = −cos η m, ∂²p1/∂ζ² = −sin η m_ζ.
+        let mz = Vec3::new(-self.m.z, 0.0, self.m.x);
+        let p0dd = -s * x0 * (zd * zd) * self.m + (2.0 * zd * sd * x0) * mz;
+        let p1dd =
+            -(ed * ed) * self.p1 - (2.0 * ed * zd * self.ce) * self.m - (zd * zd * self.se) * mz;
+        let a0 = om_dot.cross(&self.p0)
+            + om.cross(&om.cross(&self.p0))
+            + 2.0 * om.cross(&self.p0d)
+            + p0dd
+            + self.p0_s * sdd
+            + self.p0_z * zetadd;
+        let a1 = om_dot.cross(&self.p1)
+            + om.cross(&om.cross(&self.p1))
+            + 2.0 * om.cross(&self.p1d)
+            + p1dd
+            + self.n * etadd
+            + self.p1_z * zetadd;
+        (a0, a1)
+    }
+
+    /// J0ᵀb0 + J1ᵀb1 for body vectors b0, b1.
+    pub fn project(&self, fr: &Frame, b0: &Vec3, b1: &Vec3) -> DofVec {
+        let nn = self.nn;
+        let c = self.p0.cross(b0) + self.p1.cross(b1);
+        let nb = self.n.dot(b1);
+        let d = self.p0_z.dot(b0) + self.p1_z.dot(b1);
+        DofVec::from([
+            fr.a.dot(&c),
+            c.x,
+            nn[0] * nb,
+            nn[1] * nb,
+            self.p0_s.dot(b0) * self.inv_span,
+            nn[0] * d,
+            nn[1] * d,
+        ])
+    }
+}
+
 /// The position field r(x0, y0; w) in the inertial frame, written once for
 /// any scalar type (f64 or dual numbers). Reference for [`kin`].
 pub fn position<D: DualNum<Primitive = f64>>(g: &Geom, x0: f64, y0: f64, w: &[D; NDOF]) -> [D; 3] {

@@ -15,7 +15,7 @@
 use super::aero::{term, Aero, StripMotion};
 use super::drive::Drive;
 use super::geometry::{gauss, strips, Station};
-use super::kinematics::{kin, Frame, Geom, Kin};
+use super::kinematics::{kin, Frame, Geom, Kin, Local};
 use super::structure::{MassMoments, Plate};
 use super::{dof, DofMat, DofVec};
 use crate::params::{ParamError, Params, ThoraxModel};
@@ -160,7 +160,59 @@ impl Model {
     }
 
     /// Evaluate the equations of motion at (w, ẇ, ẅ) with driver state `d`.
+    ///
+    /// Per station this uses the projected kinematics of [`Local`] (no
+    /// Jacobian columns are formed); the six aerodynamic terms of a strip act
+    /// along the same e_n, so they enter as one force F = Σ F_t and one
+    /// moment about the LE, Σ F_t ξ_t: Q = Δx (F J0ᵀe_n − Σ F_t ξ_t J1ᵀe_n).
+    /// [`Model::forces_reference`] is the term-by-term form it is tested
+    /// against.
     pub fn forces(&self, d: &Driver, w: &DofVec, wd: &DofVec, wdd: &DofVec) -> Forces {
+        let fr = Frame::new(w, wd);
+        let [m0, m1, m2] = self.mass.0;
+        let mut inertial = DofVec::zeros();
+        for st in &self.gauss {
+            let loc = Local::new(&self.geom, st, w, wd);
+            let (a0, a1) = loc.accel(&fr, wdd);
+            let b0 = (a0 * m0 + a1 * m1) * st.weight;
+            let b1 = (a0 * m1 + a1 * m2) * st.weight;
+            inertial += loc.project(&fr, &b0, &b1);
+        }
+        let mut aero = DofVec::zeros();
+        let mut lift = [0.0; 4];
+        if self.aero.rho > 0.0 {
+            for st in &self.strips {
+                let nk = Local::new(&self.geom, st, w, wd).normal(&fr);
+                let m = StripMotion {
+                    v: nk.v,
+                    u: nk.u,
+                    omega: nk.omega,
+                    a: nk.k0n + nk.j0n.dot(wdd),
+                    omega_dot: -(nk.k1n + nk.j1n.dot(wdd)),
+                };
+                let (mut force, mut moment) = (0.0, 0.0);
+                let up = nk.up * st.weight;
+                for (i, t) in self.aero.forces(&m).iter().enumerate() {
+                    force += t.force;
+                    moment += t.force * t.xi;
+                    lift[LIFT_PART[i]] += t.force * up;
+                }
+                aero += (nk.j0n * force - nk.j1n * moment) * st.weight;
+            }
+        }
+        let elastic = self.elastic_force(d, w);
+        Forces {
+            residual: inertial + elastic - aero,
+            inertial,
+            elastic,
+            aero,
+            lift,
+        }
+    }
+
+    /// [`Model::forces`] written term by term from the full Jacobian columns
+    /// of [`kin`] (the reference the fast form is tested against).
+    pub fn forces_reference(&self, d: &Driver, w: &DofVec, wd: &DofVec, wdd: &DofVec) -> Forces {
         let fr = Frame::new(w, wd);
         let mut inertial = DofVec::zeros();
         for st in &self.gauss {

@@ -107,8 +107,24 @@ impl Plate {
         sum
     }
 
-    /// ∂U/∂w (zero in the φ_w and α rows).
+    /// ∂U/∂w (zero in the φ_w and α rows), by reverse-mode differentiation of
+    /// [`Plate::line_energy`] written out by hand ([`Plate::line_gradient`]);
+    /// `tests` check it against [`Plate::gradient_dual`], the same energy
+    /// differentiated by dual numbers.
     pub fn gradient(&self, stations: &[Station], w: &DofVec) -> DofVec {
+        let e: [f64; ELASTIC] = std::array::from_fn(|i| w[FIRST_ELASTIC + i]);
+        let mut out = DofVec::zeros();
+        for st in stations {
+            let g = self.line_gradient(st, &e);
+            for i in 0..ELASTIC {
+                out[FIRST_ELASTIC + i] += g[i] * st.weight;
+            }
+        }
+        out
+    }
+
+    /// ∂U/∂w by forward-mode dual numbers on the generic [`Plate::energy`].
+    pub fn gradient_dual(&self, stations: &[Station], w: &DofVec) -> DofVec {
         let e = SVector::<f64, ELASTIC>::from_fn(|i, _| w[FIRST_ELASTIC + i]);
         let (_, g) = gradient(
             |x: SVector<_, ELASTIC>| {
@@ -120,6 +136,134 @@ impl Plate {
         let mut out = DofVec::zeros();
         out.fixed_rows_mut::<ELASTIC>(FIRST_ELASTIC).copy_from(&g);
         out
+    }
+
+    /// Gradient of [`Plate::line_energy`] in e: the same forward sweep in f64,
+    /// then the adjoints (x̄ = ∂L/∂x) of every intermediate in reverse order,
+    /// down to the angles (η̄ = s̄_η cos η − c̄_η sin η, likewise ζ) and
+    /// through the shape functions to e.
+    fn line_gradient(&self, st: &Station, e: &[f64; ELASTIC]) -> [f64; ELASTIC] {
+        let sh = &st.shape;
+        let x0 = st.x0;
+        let comb = |i: usize, n: &[f64; 2]| e[i] * n[0] + e[i + 1] * n[1];
+        let (eta, deta, ddeta) = (comb(0, &sh.n), comb(0, &sh.dn), comb(0, &sh.ddn));
+        let (zeta, dzeta, ddzeta) = (comb(3, &sh.n), comb(3, &sh.dn), comb(3, &sh.ddn));
+        let s = e[2] / self.span + 1.0;
+        let (se, ce) = super::sin_cos(eta);
+        let (sz, cz) = super::sin_cos(zeta);
+        // Forward sweep (as in line_energy).
+        let ux0 = s * cz - s * sz * dzeta * x0 - 1.0;
+        let ux1 = -(cz * se * dzeta + sz * ce * deta);
+        let uy = -(sz * se);
+        let vx1 = -(se * deta);
+        let vy = ce - 1.0;
+        let wx0 = s * sz + s * cz * dzeta * x0;
+        let wx1 = -(sz * se * dzeta) + cz * ce * deta;
+        let wy = cz * se;
+        let wxx0 = s * cz * dzeta * 2.0 + s * x0 * (cz * ddzeta - sz * dzeta * dzeta);
+        let wxx1 = -(cz * se * dzeta * dzeta)
+            - sz * ce * deta * dzeta * 2.0
+            - sz * se * ddzeta
+            - cz * se * deta * deta
+            + cz * ce * ddeta;
+        let (h, c, nu) = (self.thickness, self.chord, self.poisson);
+        let q = self.youngs / (1.0 - nu * nu);
+        let ey = vy + wy * wy * 0.5;
+        // Adjoints of the chordwise sum.
+        let (mut b_ux0, mut b_ux1, mut b_uy, mut b_vx1) = (0.0, 0.0, 0.0, 0.0);
+        let (mut b_wx0, mut b_wx1, mut b_wy, mut b_ey) = (0.0, 0.0, 0.0, 0.0);
+        let (mut b_wxx0, mut b_wxx1) = (0.0, 0.0);
+        for (t, wgt) in GL3 {
+            let y0 = 0.5 * c * (t - 1.0);
+            let scale = 0.5 * q * 0.5 * c * wgt;
+            let (hm, hb) = (h * scale, h * h * h / 12.0 * scale);
+            let wxv = wx0 + wx1 * y0;
+            let ex = ux0 + ux1 * y0 + wxv * wxv * 0.5;
+            let g = uy + vx1 * y0 + wxv * wy;
+            let kx = wxx0 + wxx1 * y0;
+            let kxy = wx1 * 2.0;
+            let b_ex = hm * (2.0 * ex + 2.0 * nu * ey);
+            b_ey += hm * (2.0 * nu * ex + 2.0 * ey);
+            let b_g = hm * (1.0 - nu) * g;
+            let b_kx = hb * 2.0 * kx;
+            let b_kxy = hb * (1.0 - nu) * kxy;
+            b_ux0 += b_ex;
+            b_ux1 += b_ex * y0;
+            let b_wxv = b_ex * wxv + b_g * wy;
+            b_uy += b_g;
+            b_vx1 += b_g * y0;
+            b_wy += b_g * wxv;
+            b_wxx0 += b_kx;
+            b_wxx1 += b_kx * y0;
+            b_wx1 += 2.0 * b_kxy + b_wxv * y0;
+            b_wx0 += b_wxv;
+        }
+        let b_vy = b_ey;
+        b_wy += b_ey * wy;
+        // Down to s, sin/cos of the angles and the shape derivatives.
+        let (mut b_s, mut b_se, mut b_ce, mut b_sz, mut b_cz) = (0.0, 0.0, 0.0, 0.0, 0.0);
+        let (mut b_deta, mut b_dzeta, mut b_ddeta, mut b_ddzeta) = (0.0, 0.0, 0.0, 0.0);
+        // ux0 = s cz − s sz ζ' x0 − 1
+        b_s += b_ux0 * (cz - sz * dzeta * x0);
+        b_cz += b_ux0 * s;
+        b_sz -= b_ux0 * s * dzeta * x0;
+        b_dzeta -= b_ux0 * s * sz * x0;
+        // ux1 = −cz se ζ' − sz ce η'
+        b_cz -= b_ux1 * se * dzeta;
+        b_se -= b_ux1 * cz * dzeta;
+        b_dzeta -= b_ux1 * cz * se;
+        b_sz -= b_ux1 * ce * deta;
+        b_ce -= b_ux1 * sz * deta;
+        b_deta -= b_ux1 * sz * ce;
+        // uy = −sz se
+        b_sz -= b_uy * se;
+        b_se -= b_uy * sz;
+        // vx1 = −se η'
+        b_se -= b_vx1 * deta;
+        b_deta -= b_vx1 * se;
+        // vy = ce − 1
+        b_ce += b_vy;
+        // wx0 = s sz + s cz ζ' x0
+        b_s += b_wx0 * (sz + cz * dzeta * x0);
+        b_sz += b_wx0 * s;
+        b_cz += b_wx0 * s * dzeta * x0;
+        b_dzeta += b_wx0 * s * cz * x0;
+        // wx1 = −sz se ζ' + cz ce η'
+        b_sz -= b_wx1 * se * dzeta;
+        b_se -= b_wx1 * sz * dzeta;
+        b_dzeta -= b_wx1 * sz * se;
+        b_cz += b_wx1 * ce * deta;
+        b_ce += b_wx1 * cz * deta;
+        b_deta += b_wx1 * cz * ce;
+        // wy = cz se
+        b_cz += b_wy * se;
+        b_se += b_wy * cz;
+        // wxx0 = 2 s cz ζ' + s x0 (cz ζ'' − sz ζ'²)
+        b_s += b_wxx0 * (2.0 * cz * dzeta + x0 * (cz * ddzeta - sz * dzeta * dzeta));
+        b_cz += b_wxx0 * s * (2.0 * dzeta + x0 * ddzeta);
+        b_sz -= b_wxx0 * s * x0 * dzeta * dzeta;
+        b_dzeta += b_wxx0 * s * (2.0 * cz - 2.0 * x0 * sz * dzeta);
+        b_ddzeta += b_wxx0 * s * x0 * cz;
+        // wxx1 = −cz se ζ'² − 2 sz ce η' ζ' − sz se ζ'' − cz se η'² + cz ce η''
+        b_cz += b_wxx1 * (ce * ddeta - se * (dzeta * dzeta + deta * deta));
+        b_se -= b_wxx1 * (cz * (dzeta * dzeta + deta * deta) + sz * ddzeta);
+        b_sz -= b_wxx1 * (2.0 * ce * deta * dzeta + se * ddzeta);
+        b_ce += b_wxx1 * (cz * ddeta - 2.0 * sz * deta * dzeta);
+        b_dzeta -= b_wxx1 * 2.0 * (cz * se * dzeta + sz * ce * deta);
+        b_deta -= b_wxx1 * 2.0 * (sz * ce * dzeta + cz * se * deta);
+        b_ddzeta -= b_wxx1 * sz * se;
+        b_ddeta += b_wxx1 * cz * ce;
+        let b_eta = b_se * ce - b_ce * se;
+        let b_zeta = b_sz * cz - b_cz * sz;
+        let back =
+            |k: usize, b: f64, bd: f64, bdd: f64| b * sh.n[k] + bd * sh.dn[k] + bdd * sh.ddn[k];
+        [
+            back(0, b_eta, b_deta, b_ddeta),
+            back(1, b_eta, b_deta, b_ddeta),
+            b_s / self.span,
+            back(0, b_zeta, b_dzeta, b_ddzeta),
+            back(1, b_zeta, b_dzeta, b_ddzeta),
+        ]
     }
 
     /// ∂²U/∂w² (tangent stiffness).
@@ -197,4 +341,34 @@ where
     stations
         .iter()
         .fold(zero, |acc, st| acc + f(st) * st.weight)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::physics::geometry::gauss;
+
+    /// The hand-written reverse-mode gradient equals the dual-number
+    /// gradient of the generic energy, in the small-angle and the large-angle
+    /// (library sine) regime, with and without stretch.
+    #[test]
+    fn hand_gradient_matches_dual_gradient() {
+        let plate = Plate {
+            span: 0.06,
+            chord: 0.02,
+            thickness: 0.001,
+            youngs: 1e9,
+            poisson: 0.3,
+        };
+        let st = gauss(plate.span, 8);
+        for w in [
+            [0.0, 0.0, 0.03, -0.02, 3e-5, 0.04, 0.07],
+            [0.0, 0.0, -0.6, 0.9, -2e-3, 0.5, -1.1],
+            [0.0, 0.0, 1e-4, 0.0, 0.0, 0.0, -2e-4],
+        ] {
+            let w = DofVec::from(w);
+            let (a, b) = (plate.gradient(&st, &w), plate.gradient_dual(&st, &w));
+            assert!((a - b).amax() <= 1e-12 * b.amax(), "{a} vs {b}");
+        }
+    }
 }

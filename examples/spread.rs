@@ -1,0 +1,41 @@
+//! Robustness and accuracy check over an optimizer-style spread of designs:
+//! prints L̄, P̄ and the work counters of each (`cargo run --release
+//! --example spread`), to compare two builds line by line.
+use flapopt::params::ThoraxModel;
+
+fn main() {
+    let t0 = std::time::Instant::now();
+    let mut cases = vec![(None, 5e-4, 3e-2, 60.0)];
+    cases.push((Some(ThoraxModel::Rigid), 5e-4, 3e-2, 60.0));
+    for ka in [1e-4, 3e-4, 1e-3, 3e-3] {
+        for kp in [3e-3, 3e-2, 0.3] {
+            for amp in [30.0, 55.0, 80.0] {
+                cases.push((None, ka, kp, amp));
+            }
+        }
+    }
+    for (model, ka, kp, amp) in cases {
+        let mut p = flapopt::test_models::hawkmoth();
+        if let Some(m) = model {
+            p.thorax.model = m;
+        }
+        p.hinge.k_alpha_nm_per_rad = ka;
+        p.thorax.k_phi_nm_per_rad = kp;
+        p.drive.amplitude_deg = amp;
+        let tag = format!("{:?} ka={ka:e} kp={kp:e} amp={amp}", p.thorax.model);
+        match flapopt::simulate(&p) {
+            Ok(r) => println!(
+                "{tag}: L={:.15e} P={:.15e} cycles={} spc={} steps={} newton={} res={}",
+                r.mean_lift_n,
+                r.mean_power_w,
+                r.cycles,
+                r.stats.steps_per_cycle,
+                r.stats.steps,
+                r.stats.newton_iterations,
+                r.stats.residual_evaluations
+            ),
+            Err(e) => println!("{tag}: ERR {e}"),
+        }
+    }
+    eprintln!("total {:?}", t0.elapsed());
+}
