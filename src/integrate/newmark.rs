@@ -189,8 +189,19 @@ impl Newmark {
                 (Some(_), None) => {}
             }
             let lu = &jac.as_ref().ok_or(StepError::NonFinite)?.lu;
-            let delta = lu.solve(&(-r)).ok_or(StepError::NonFinite)?;
-            let corr = self.scaled_norm(&delta);
+            let mut delta = lu.solve(&(-r)).ok_or(StepError::NonFinite)?;
+            let mut corr = self.scaled_norm(&delta);
+            // A carried-over Jacobian whose correction grows (or is not
+            // finite) is refreshed here, at the current iterate, before its
+            // step is taken: a diverging step would move the iterate far
+            // away, where the refreshed Jacobian would then be built.
+            if !fresh && (corr > prev || !corr.is_finite()) {
+                let j = self.jacobian(model, d, &at, &a, &f.residual, stats);
+                delta = j.lu.solve(&(-r)).ok_or(StepError::NonFinite)?;
+                corr = self.scaled_norm(&delta);
+                *jac = Some(j);
+                fresh = true;
+            }
             if !corr.is_finite() {
                 return Err(StepError::NonFinite);
             }
