@@ -163,9 +163,8 @@ impl Kin {
     }
 }
 
-/// The shape state of one station, shared by the fast projections below
-/// ([`Local::normal`] for the aerodynamics, [`Local::accel`] and
-/// [`Local::project`] for the inertia). They use the structure of J instead
+/// The shape state of one station for the inertia ([`Local::accel`],
+/// [`Local::project`]; the aerodynamic strips use [`normal`]). These use the structure of J instead
 /// of forming its 14 columns: with m = p1 × e_n = B e_x = (cos ζ, 0, sin ζ),
 ///
 /// J0 ẅ = ω̇_a × p0 + ∂p0/∂s s̈ + ∂p0/∂ζ ζ̈,  J1 ẅ = ω̇_a × p1 + e_n η̈ + ∂p1/∂ζ ζ̈,
@@ -175,9 +174,8 @@ impl Kin {
 /// J0ᵀb0 + J1ᵀb1 = [a·c, c_x, N1 e_n·b1, N2 e_n·b1, ∂p0/∂s·b0/R, N1 d, N2 d],
 /// c = p0×b0 + p1×b1, d = ∂p0/∂ζ·b0 + ∂p1/∂ζ·b1.
 ///
-/// The normal projections simplify further because ∂p0/∂s ⟂ e_n, ∂p1/∂ζ ⟂ e_n
-/// and ∂p0/∂ζ·e_n = s x0 cos η (see [`Local::normal`]). `tests` check all of
-/// them against [`kin`].
+/// `tests/structure.rs` checks the residual they give against the one built
+/// from [`kin`].
 #[derive(Clone, Copy, Debug)]
 pub struct Local {
     x0: f64,
@@ -204,12 +202,14 @@ pub struct Local {
     p1d: Vec3,
 }
 
-/// The normal-direction kinematics one aerodynamic strip needs.
+/// The normal-direction kinematics one aerodynamic strip needs (see
+/// [`normal`]). The projections J0ᵀe_n, J1ᵀe_n have only these nonzeros:
+/// J0ᵀe_n = [j0n[0], j0n[1], 0, 0, 0, N1 j0n[2], N2 j0n[2]],
+/// J1ᵀe_n = [j1n[0], j1n[1], N1, N2, 0, 0, 0].
 #[derive(Clone, Copy, Debug)]
 pub struct NormalKin {
-    /// J0ᵀe_n and J1ᵀe_n.
-    pub j0n: DofVec,
-    pub j1n: DofVec,
+    pub j0n: [f64; 3],
+    pub j1n: [f64; 2],
     /// V = e_n·v_LE, U = e_c·v_LE = −p1·v_LE, Ω = e_n·ė_c = −e_n·ṗ1.
     pub v: f64,
     pub u: f64,
@@ -219,6 +219,67 @@ pub struct NormalKin {
     pub k1n: f64,
     /// e_n·a, the normal's lift component.
     pub up: f64,
+}
+
+impl NormalKin {
+    /// J0ᵀe_n and J1ᵀe_n as full vectors, for a station with shape values `nn`.
+    pub fn projections(&self, nn: &[f64; 2]) -> (DofVec, DofVec) {
+        let [a0, b0, z0] = self.j0n;
+        let [a1, b1] = self.j1n;
+        (
+            DofVec::from([a0, b0, 0.0, 0.0, 0.0, nn[0] * z0, nn[1] * z0]),
+            DofVec::from([a1, b1, nn[0], nn[1], 0.0, 0.0, 0.0]),
+        )
+    }
+}
+
+/// Normal projections of one aerodynamic strip, from the station's shape
+/// state alone. With m = p1 × e_n = (cos ζ, 0, sin ζ), c0 = p0 × e_n,
+/// ∂p0/∂s ⟂ e_n, ∂p1/∂ζ = −sin η m ⟂ e_n, ∂p0/∂ζ·e_n = s x0 cos η:
+///
+/// J0ᵀe_n = [a·c0, c0_x, 0, 0, 0, N1 s x0 cos η, N2 s x0 cos η],
+/// J1ᵀe_n = [a·m, m_x, N1, N2, 0, 0, 0],
+/// V = ω·c0 + s x0 cos η ζ̇, U = −ω·(p0×p1) − s x0 sin η ζ̇, Ω = −ω·m − η̇,
+/// e_n·κ0 = ω̇_v·c0 + (ω·e_n)(ω·p0) − |ω|² e_n·p0 + 2ω·(ṗ0×e_n) + 2 x0 cos η ζ̇ ṡ,
+/// e_n·κ1 = ω̇_v·m + (ω·e_n)(ω·p1) + 2 sin η ζ̇ ω·p1 − sin η cos η ζ̇²,
+///
+/// where ṗ0 × e_n = s x0 ζ̇ sin η m − x0 ṡ p1 (from ∂p0/∂ζ = s x0 m_ζ,
+/// m_ζ × e_n = sin η m, m × e_n = −p1) and e_n·p0 = −r0 sin ζ cos η.
+pub fn normal(g: &Geom, st: &Station, w: &DofVec, wd: &DofVec, fr: &Frame) -> NormalKin {
+    let nn = st.shape.n;
+    let x0 = st.x0;
+    let eta = nn[0] * w[dof::ETA1] + nn[1] * w[dof::ETA2];
+    let zeta = nn[0] * w[dof::ZETA1] + nn[1] * w[dof::ZETA2];
+    let s = 1.0 + w[dof::U] / g.span;
+    let etad = nn[0] * wd[dof::ETA1] + nn[1] * wd[dof::ETA2];
+    let zd = nn[0] * wd[dof::ZETA1] + nn[1] * wd[dof::ZETA2];
+    let sd = wd[dof::U] / g.span;
+    let (se, ce) = super::sin_cos(eta);
+    let (sz, cz) = super::sin_cos(zeta);
+    let r0 = g.root_offset;
+    let sx = s * x0;
+    let m = Vec3::new(cz, 0.0, sz);
+    let p0 = Vec3::new(r0 + sx * cz, 0.0, sx * sz);
+    let p1 = Vec3::new(-sz * se, ce, cz * se);
+    let n = Vec3::new(-sz * ce, -se, cz * ce);
+    let c0 = p0.cross(&n);
+    let om = fr.omega;
+    let (om_n, om_m, om_p1) = (om.dot(&n), om.dot(&m), om.dot(&p1));
+    let sxc = sx * ce;
+    NormalKin {
+        j0n: [fr.a.dot(&c0), c0.x, sxc],
+        j1n: [fr.a.dot(&m), m.x],
+        v: om.dot(&c0) + sxc * zd,
+        u: -om.dot(&p0.cross(&p1)) - sx * se * zd,
+        omega: -om_m - etad,
+        k0n: fr.omega_dot_vel.dot(&c0)
+            + om_n * om.dot(&p0)
+            + om.norm_squared() * r0 * sz * ce
+            + 2.0 * (sx * se * zd * om_m - x0 * sd * om_p1)
+            + 2.0 * x0 * ce * zd * sd,
+        k1n: fr.omega_dot_vel.dot(&m) + om_n * om_p1 + 2.0 * se * zd * om_p1 - se * ce * zd * zd,
+        up: n.dot(&fr.a),
+    }
 }
 
 impl Local {
@@ -259,37 +320,6 @@ impl Local {
             p1_z,
             p0d: p0_z * zetad + p0_s * sd,
             p1d: n * etad + p1_z * zetad,
-        }
-    }
-
-    /// Normal projections for the aerodynamics. With c0 = p0 × e_n:
-    /// J0ᵀe_n = [a·c0, c0_x, 0, 0, 0, N1 s x0 cos η, N2 s x0 cos η],
-    /// J1ᵀe_n = [a·m, m_x, N1, N2, 0, 0, 0],
-    /// V = ω·c0 + s x0 cos η ζ̇, U = −ω·(p0×p1) − s x0 sin η ζ̇, Ω = −ω·m − η̇,
-    /// e_n·κ0 = ω̇_v·c0 + (ω·e_n)(ω·p0) − |ω|² e_n·p0 + 2ω·(ṗ0×e_n) + 2 x0 cos η ζ̇ ṡ,
-    /// e_n·κ1 = ω̇_v·m + (ω·e_n)(ω·p1) + 2 sin η ζ̇ ω·p1 − sin η cos η ζ̇².
-    pub fn normal(&self, fr: &Frame) -> NormalKin {
-        let (nn, n, om) = (self.nn, self.n, fr.omega);
-        let c0 = self.p0.cross(&n);
-        let sxc = self.s * self.x0 * self.ce;
-        let j0n = DofVec::from([fr.a.dot(&c0), c0.x, 0.0, 0.0, 0.0, nn[0] * sxc, nn[1] * sxc]);
-        let j1n = DofVec::from([fr.a.dot(&self.m), self.m.x, nn[0], nn[1], 0.0, 0.0, 0.0]);
-        let om_n = om.dot(&n);
-        let om_p1 = om.dot(&self.p1);
-        let zd = self.zetad;
-        NormalKin {
-            j0n,
-            j1n,
-            v: om.dot(&c0) + sxc * zd,
-            u: -om.dot(&self.p0.cross(&self.p1)) - self.s * self.x0 * self.se * zd,
-            omega: -om.dot(&self.m) - self.etad,
-            k0n: fr.omega_dot_vel.dot(&c0) + om_n * om.dot(&self.p0)
-                - om.norm_squared() * n.dot(&self.p0)
-                + 2.0 * om.dot(&self.p0d.cross(&n))
-                + 2.0 * self.x0 * self.ce * zd * self.sd,
-            k1n: fr.omega_dot_vel.dot(&self.m) + om_n * om_p1 + 2.0 * self.se * zd * om_p1
-                - self.se * self.ce * zd * zd,
-            up: n.dot(&fr.a),
         }
     }
 
@@ -402,6 +432,36 @@ mod tests {
         let wd = DofVec::from_column_slice(&[30.0, -80.0, 40.0, 55.0, 0.2, -25.0, 60.0]);
         let wdd = DofVec::from_column_slice(&[-9e3, 4e3, 2e3, -6e3, 30.0, 8e3, -1e4]);
         (g, w, wd, wdd)
+    }
+
+    /// The strip's normal projections agree with the full Jacobian columns.
+    #[test]
+    fn normal_projections_match_full_kinematics() {
+        let (g, w, wd, _) = sample();
+        for x0 in [0.0, 0.012, 0.031, 0.05] {
+            let st = Station {
+                x0,
+                weight: 1.0,
+                shape: Shape::at(x0, g.span),
+            };
+            let fr = Frame::new(&w, &wd);
+            let k = kin(&g, &st, &w, &wd, &fr);
+            let nk = normal(&g, &st, &w, &wd, &fr);
+            let (j0n, j1n) = k.project(&k.n);
+            let (f0, f1) = nk.projections(&st.shape.n);
+            assert!((j0n - f0).amax() < 1e-15 && (j1n - f1).amax() < 1e-15);
+            let pairs = [
+                (nk.v, k.n.dot(&k.v0)),
+                (nk.u, -k.p1.dot(&k.v0)),
+                (nk.omega, -k.n.dot(&k.v1)),
+                (nk.k0n, k.n.dot(&k.k0)),
+                (nk.k1n, k.n.dot(&k.k1)),
+                (nk.up, k.n.dot(&fr.a)),
+            ];
+            for (i, (a, b)) in pairs.into_iter().enumerate() {
+                assert!((a - b).abs() <= 1e-12 * (b.abs() + 1.0), "{i}: {a} vs {b}");
+            }
+        }
     }
 
     /// Jacobian columns and κ agree with automatic differentiation of the

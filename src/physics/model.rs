@@ -15,7 +15,7 @@
 use super::aero::{term, Aero, StripMotion};
 use super::drive::Drive;
 use super::geometry::{gauss, strips, Station};
-use super::kinematics::{kin, Frame, Geom, Kin, Local};
+use super::kinematics::{kin, normal, Frame, Geom, Kin, Local};
 use super::structure::{MassMoments, Plate};
 use super::{dof, DofMat, DofVec};
 use crate::params::{ParamError, Params, ThoraxModel};
@@ -161,8 +161,8 @@ impl Model {
 
     /// Evaluate the equations of motion at (w, ẇ, ẅ) with driver state `d`.
     ///
-    /// Per station this uses the projected kinematics of [`Local`] (no
-    /// Jacobian columns are formed); the six aerodynamic terms of a strip act
+    /// Per station this uses the projected kinematics of [`Local`] and
+    /// [`normal`] (no Jacobian columns are formed); the six aerodynamic terms of a strip act
     /// along the same e_n, so they enter as one force F = Σ F_t and one
     /// moment about the LE, Σ F_t ξ_t: Q = Δx (F J0ᵀe_n − Σ F_t ξ_t J1ᵀe_n).
     /// [`Model::forces_reference`] is the term-by-term form it is tested
@@ -181,14 +181,23 @@ impl Model {
         let mut aero = DofVec::zeros();
         let mut lift = [0.0; 4];
         if self.aero.rho > 0.0 {
+            // Q_aero accumulated by its nonzero rows (see `NormalKin`):
+            // φ_w, α, η (×N1, N2), ζ (×N1, N2); Q_u ≡ 0.
+            let (mut q_phi, mut q_alpha) = (0.0, 0.0);
+            let (mut q_eta, mut q_zeta) = ([0.0; 2], [0.0; 2]);
             for st in &self.strips {
-                let nk = Local::new(&self.geom, st, w, wd).normal(&fr);
+                let nk = normal(&self.geom, st, w, wd, &fr);
+                let nn = st.shape.n;
+                let etadd = nn[0] * wdd[dof::ETA1] + nn[1] * wdd[dof::ETA2];
+                let zetadd = nn[0] * wdd[dof::ZETA1] + nn[1] * wdd[dof::ZETA2];
+                let [j0a, j0b, j0z] = nk.j0n;
+                let [j1a, j1b] = nk.j1n;
                 let m = StripMotion {
                     v: nk.v,
                     u: nk.u,
                     omega: nk.omega,
-                    a: nk.k0n + nk.j0n.dot(wdd),
-                    omega_dot: -(nk.k1n + nk.j1n.dot(wdd)),
+                    a: nk.k0n + j0a * wdd[dof::PHI_W] + j0b * wdd[dof::ALPHA] + j0z * zetadd,
+                    omega_dot: -(nk.k1n + j1a * wdd[dof::PHI_W] + j1b * wdd[dof::ALPHA] + etadd),
                 };
                 let (mut force, mut moment) = (0.0, 0.0);
                 let up = nk.up * st.weight;
@@ -197,8 +206,17 @@ impl Model {
                     moment += t.force * t.xi;
                     lift[LIFT_PART[i]] += t.force * up;
                 }
-                aero += (nk.j0n * force - nk.j1n * moment) * st.weight;
+                let (f, mo) = (force * st.weight, moment * st.weight);
+                q_phi += f * j0a - mo * j1a;
+                q_alpha += f * j0b - mo * j1b;
+                for k in 0..2 {
+                    q_eta[k] -= mo * nn[k];
+                    q_zeta[k] += f * j0z * nn[k];
+                }
             }
+            aero = DofVec::from([
+                q_phi, q_alpha, q_eta[0], q_eta[1], 0.0, q_zeta[0], q_zeta[1],
+            ]);
         }
         let elastic = self.elastic_force(d, w);
         Forces {
