@@ -37,6 +37,15 @@ impl Jacobian {
     }
 }
 
+/// Slope of the Newton start ẅ₊ ≈ ẅ + c (ẅ − ẅ₋). The start's error is
+/// dominated by the ringing of the stiff, lightly damped twist mode (ωΔt of
+/// 1–3, a discrete phase θ of π/2–2π/3 per step), not by the smooth forced
+/// response: for a sequence e^{inθ} the error |e^{iθ} − 1 − c(1 − e^{−iθ})|
+/// is least near c = −½ at θ = 2π/3, while linear extrapolation (c = 1) is
+/// worst. On the benchmark spread (`examples/spread.rs`) c = −½ takes 5 %
+/// (median) fewer residual evaluations per step than c = 1 (−10 % on the
+/// default problem); only the Newton start changes, not the solution.
+pub const PREDICTOR_SLOPE: f64 = -0.5;
 /// Refresh a carried-over Jacobian when Newton contracts by less than this.
 pub const REFRESH_RATIO: f64 = 0.4;
 /// Refresh even a fresh Jacobian when Newton contracts by less than this.
@@ -263,8 +272,9 @@ impl Newmark {
 
     /// One step from `s`.
     ///
-    /// The Newton start is ẅ extrapolated linearly from the previous step's
-    /// `prev_wdd` when given (else ẅ of `s`); the reused Jacobian is `jac`.
+    /// The Newton start is ẅ₊ ≈ ẅ + [`PREDICTOR_SLOPE`] (ẅ − ẅ₋) from the
+    /// previous step's `prev_wdd` when given (else ẅ of `s`); the reused
+    /// Jacobian is `jac`.
     pub fn step(
         &self,
         model: &Model,
@@ -278,7 +288,7 @@ impl Newmark {
         let d = model.driver(t);
         let wp = s.w + s.wd * dt + s.wdd * (dt * dt * (0.5 - b));
         let vp = s.wd + s.wdd * (dt * (1.0 - g));
-        let guess = prev_wdd.map_or(s.wdd, |p| s.wdd * 2.0 - p);
+        let guess = prev_wdd.map_or(s.wdd, |p| s.wdd + (s.wdd - p) * PREDICTOR_SLOPE);
         let (w, wd, wdd, forces) = self.solve(
             model,
             &d,
