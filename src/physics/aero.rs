@@ -26,6 +26,19 @@ pub struct Aero {
     pub chord: f64,
     /// C_N slope factor 2π AR / (2 + √(AR² + 4)), so C_N = factor · sin α_e.
     pub cn_factor: f64,
+    /// The table's constant factors, for [`Aero::strip_load`]: ½ρ C_N' c,
+    /// ½ρ C_rot c³/3, (3π/4)ρc², (π/4)ρc², (π/8)ρc³.
+    k: [f64; 5],
+}
+
+/// The resultant of a strip's six terms: normal force per unit span
+/// F = Σ F_t, its moment about the LE Σ F_t ξ_t, and the lift parts
+/// (translational, rotational, coupling, added mass) per unit e_n·e_Y.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct StripLoad {
+    pub force: f64,
+    pub moment: f64,
+    pub parts: [f64; 4],
 }
 
 /// Normal-velocity kinematics of a strip.
@@ -68,10 +81,54 @@ fn sgn(x: f64) -> f64 {
 impl Aero {
     pub fn new(rho: f64, chord: f64, aspect_ratio: f64) -> Aero {
         let ar = aspect_ratio;
+        let cn_factor = 2.0 * PI * ar / (2.0 + (ar * ar + 4.0).sqrt());
+        let c = chord;
         Aero {
             rho,
             chord,
-            cn_factor: 2.0 * PI * ar / (2.0 + (ar * ar + 4.0).sqrt()),
+            cn_factor,
+            k: [
+                0.5 * rho * cn_factor * c,
+                0.5 * rho * cn_factor * c.powi(3) / 3.0,
+                0.75 * PI * rho * c * c,
+                0.25 * PI * rho * c * c,
+                0.125 * PI * rho * c.powi(3),
+            ],
+        }
+    }
+
+    /// The six terms of [`Aero::forces`] summed into one [`StripLoad`]
+    /// (what the residual needs), with the constant factors precomputed and
+    /// the translational force written as −½ρ C_N' c V √(U² + V²)
+    /// (= −sgn V ½ρ (U² + V²) C_N' sin α_e c).
+    #[inline]
+    pub fn strip_load(&self, m: &StripMotion) -> StripLoad {
+        let c = self.chord;
+        let [k_tr, k_rot, k_cc, k_cn, k_ar] = self.k;
+        let (va, ua) = (m.v.abs(), m.u.abs());
+        let alpha_e = if va <= ua {
+            if ua > 0.0 {
+                (va / ua).atan()
+            } else {
+                0.0
+            }
+        } else {
+            0.5 * PI - (ua / va).atan()
+        };
+        let trans = -k_tr * m.v * (m.u * m.u + m.v * m.v).sqrt();
+        let rot = -k_rot * m.omega * m.omega.abs();
+        let uo = m.u * m.omega;
+        let (circ, noncirc) = (k_cc * uo, k_cn * uo);
+        let (am_t, am_r) = (-k_cn * m.a, -k_ar * m.omega_dot);
+        StripLoad {
+            force: trans + rot + circ + noncirc + am_t + am_r,
+            moment: c
+                * (trans * alpha_e / PI
+                    + 0.75 * (rot + noncirc)
+                    + 0.25 * circ
+                    + 0.5 * am_t
+                    + 9.0 / 16.0 * am_r),
+            parts: [trans, rot, circ + noncirc, am_t + am_r],
         }
     }
 
@@ -125,5 +182,47 @@ impl Aero {
                 xi: 9.0 / 16.0 * c,
             },
         ]
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The summed load equals the six terms of the table.
+    #[test]
+    fn strip_load_sums_the_table() {
+        let a = Aero::new(1.225, 0.02, 3.0);
+        for (v, u, omega) in [
+            (3.0, -7.0, 40.0),
+            (-5.0, 2.0, -90.0),
+            (8.0, 0.5, 0.0),
+            (0.0, 0.0, 12.0),
+            (-0.3, -0.0, 5.0),
+        ] {
+            let m = StripMotion {
+                v,
+                u,
+                omega,
+                a: -4e3,
+                omega_dot: 7e4,
+            };
+            let t = a.forces(&m);
+            let l = a.strip_load(&m);
+            let force: f64 = t.iter().map(|t| t.force).sum();
+            let moment: f64 = t.iter().map(|t| t.force * t.xi).sum();
+            let close = |x: f64, y: f64| (x - y).abs() <= 1e-13 * (y.abs() + 1e-6);
+            assert!(close(l.force, force), "{} vs {force}", l.force);
+            assert!(close(l.moment, moment), "{} vs {moment}", l.moment);
+            let parts = [
+                t[term::TRANSLATIONAL].force,
+                t[term::ROTATIONAL].force,
+                t[term::COUPLING_CIRC].force + t[term::COUPLING_NONCIRC].force,
+                t[term::ADDED_MASS_TRANS].force + t[term::ADDED_MASS_ROT].force,
+            ];
+            for (x, y) in l.parts.iter().zip(parts) {
+                assert!(close(*x, y), "{x} vs {y}");
+            }
+        }
     }
 }

@@ -164,7 +164,8 @@ impl Model {
     /// Per station this uses the projected kinematics of [`Local`] and
     /// [`normal`] (no Jacobian columns are formed); the six aerodynamic terms of a strip act
     /// along the same e_n, so they enter as one force F = Σ F_t and one
-    /// moment about the LE, Σ F_t ξ_t: Q = Δx (F J0ᵀe_n − Σ F_t ξ_t J1ᵀe_n).
+    /// moment about the LE, Σ F_t ξ_t ([`Aero::strip_load`]):
+    /// Q = Δx (F J0ᵀe_n − Σ F_t ξ_t J1ᵀe_n).
     /// [`Model::forces_reference`] is the term-by-term form it is tested
     /// against.
     pub fn forces(&self, d: &Driver, w: &DofVec, wd: &DofVec, wdd: &DofVec) -> Forces {
@@ -199,14 +200,12 @@ impl Model {
                     a: nk.k0n + j0a * wdd[dof::PHI_W] + j0b * wdd[dof::ALPHA] + j0z * zetadd,
                     omega_dot: -(nk.k1n + j1a * wdd[dof::PHI_W] + j1b * wdd[dof::ALPHA] + etadd),
                 };
-                let (mut force, mut moment) = (0.0, 0.0);
+                let load = self.aero.strip_load(&m);
                 let up = nk.up * st.weight;
-                for (i, t) in self.aero.forces(&m).iter().enumerate() {
-                    force += t.force;
-                    moment += t.force * t.xi;
-                    lift[LIFT_PART[i]] += t.force * up;
+                for (l, p) in lift.iter_mut().zip(load.parts) {
+                    *l += p * up;
                 }
-                let (f, mo) = (force * st.weight, moment * st.weight);
+                let (f, mo) = (load.force * st.weight, load.moment * st.weight);
                 q_phi += f * j0a - mo * j1a;
                 q_alpha += f * j0b - mo * j1b;
                 for k in 0..2 {
