@@ -56,5 +56,10 @@ fn steps(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, default_benchmark, strips, steps);
+criterion_group! {
+    name = benches;
+    // No plots: they need system fonts, and medians are what is reported.
+    config = Criterion::default().without_plots();
+    targets = default_benchmark, strips, steps
+}
 criterion_main!(benches);
