@@ -6,7 +6,10 @@
 //! solved for ẅ₊ by Newton–Raphson. The step Jacobian ∂f/∂ẅ₊ (including
 //! ∂f/∂w·βΔt² and ∂f/∂ẇ·γΔt) is formed by forward differences of the
 //! residual, LU-factorised, and reused over steps while Newton still
-//! contracts quickly (a chord method with refresh).
+//! contracts quickly (a chord method with refresh, Broyden-updated in
+//! between). A carried Jacobian whose correction grows is rebuilt at the
+//! current iterate before any step is taken with it. The Newton start is a
+//! damped extrapolation of ẅ ([`PREDICTOR_SLOPE`]).
 
 use crate::physics::model::{Driver, Forces, Model};
 use crate::physics::{dof, DofMat, DofVec, NDOF};
@@ -155,7 +158,9 @@ impl Newmark {
     /// Solve f(w, ẇ, ẅ) = 0 for ẅ with w = wp + c_q ẅ, ẇ = vp + c_v ẅ,
     /// starting from `guess`; returns (w, ẇ, ẅ, forces). The factorised
     /// Jacobian in `jac` is reused from earlier steps while Newton contracts
-    /// by at least [`REFRESH_RATIO`] per iteration, and refreshed otherwise.
+    /// by at least [`REFRESH_RATIO`] per iteration, and refreshed otherwise:
+    /// at the current iterate, before stepping, when the correction grows;
+    /// at the next iterate when it merely contracts slowly.
     #[allow(clippy::too_many_arguments)]
     fn solve(
         &self,
