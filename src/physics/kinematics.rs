@@ -204,8 +204,8 @@ pub struct Local {
 
 /// The normal-direction kinematics one aerodynamic strip needs (see
 /// [`normal`]). The projections J0ᵀe_n, J1ᵀe_n have only these nonzeros:
-/// J0ᵀe_n = [j0n[0], j0n[1], 0, 0, 0, N1 j0n[2], N2 j0n[2]],
-/// J1ᵀe_n = [j1n[0], j1n[1], N1, N2, 0, 0, 0].
+/// `J0ᵀe_n = [j0n[0], j0n[1], 0, 0, 0, N1 j0n[2], N2 j0n[2]]`,
+/// `J1ᵀe_n = [j1n[0], j1n[1], N1, N2, 0, 0, 0]`.
 #[derive(Clone, Copy, Debug)]
 pub struct NormalKin {
     pub j0n: [f64; 3],

@@ -108,7 +108,7 @@ impl Plate {
     }
 
     /// ∂U/∂w (zero in the φ_w and α rows), by reverse-mode differentiation of
-    /// [`Plate::line_energy`] written out by hand ([`Plate::line_gradient`]);
+    /// `line_energy` written out by hand (`line_gradient`);
     /// `tests` check it against [`Plate::gradient_dual`], the same energy
     /// differentiated by dual numbers.
     pub fn gradient(&self, stations: &[Station], w: &DofVec) -> DofVec {
