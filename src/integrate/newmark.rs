@@ -6,7 +6,10 @@
 //! solved for ẅ₊ by Newton–Raphson. The step Jacobian ∂f/∂ẅ₊ (including
 //! ∂f/∂w·βΔt² and ∂f/∂ẇ·γΔt) is formed by forward differences of the
 //! residual, LU-factorised, and reused over steps while Newton still
-//! contracts quickly (a chord method with refresh).
+//! contracts quickly (a chord method with refresh, Broyden-updated in
+//! between). A carried Jacobian whose correction grows is rebuilt at the
+//! current iterate before any step is taken with it. The Newton start is a
+//! damped extrapolation of ẅ ([`PREDICTOR_SLOPE`]).
 
 use crate::physics::model::{Driver, Forces, Model};
 use crate::physics::{dof, DofMat, DofVec, NDOF};
@@ -37,6 +40,15 @@ impl Jacobian {
     }
 }
 
+/// Slope of the Newton start ẅ₊ ≈ ẅ + c (ẅ − ẅ₋). The start's error is
+/// dominated by the ringing of the stiff, lightly damped twist mode (ωΔt of
+/// 1–3, a discrete phase θ of π/2–2π/3 per step), not by the smooth forced
+/// response: for a sequence e^{inθ} the error |e^{iθ} − 1 − c(1 − e^{−iθ})|
+/// is least near c = −½ at θ = 2π/3, while linear extrapolation (c = 1) is
+/// worst. On the benchmark spread (`examples/spread.rs`) c = −½ takes 5 %
+/// (median) fewer residual evaluations per step than c = 1 (−10 % on the
+/// default problem); only the Newton start changes, not the solution.
+pub const PREDICTOR_SLOPE: f64 = -0.5;
 /// Refresh a carried-over Jacobian when Newton contracts by less than this.
 pub const REFRESH_RATIO: f64 = 0.4;
 /// Refresh even a fresh Jacobian when Newton contracts by less than this.
@@ -146,7 +158,9 @@ impl Newmark {
     /// Solve f(w, ẇ, ẅ) = 0 for ẅ with w = wp + c_q ẅ, ẇ = vp + c_v ẅ,
     /// starting from `guess`; returns (w, ẇ, ẅ, forces). The factorised
     /// Jacobian in `jac` is reused from earlier steps while Newton contracts
-    /// by at least [`REFRESH_RATIO`] per iteration, and refreshed otherwise.
+    /// by at least [`REFRESH_RATIO`] per iteration, and refreshed otherwise:
+    /// at the current iterate, before stepping, when the correction grows;
+    /// at the next iterate when it merely contracts slowly.
     #[allow(clippy::too_many_arguments)]
     fn solve(
         &self,
@@ -189,8 +203,19 @@ impl Newmark {
                 (Some(_), None) => {}
             }
             let lu = &jac.as_ref().ok_or(StepError::NonFinite)?.lu;
-            let delta = lu.solve(&(-r)).ok_or(StepError::NonFinite)?;
-            let corr = self.scaled_norm(&delta);
+            let mut delta = lu.solve(&(-r)).ok_or(StepError::NonFinite)?;
+            let mut corr = self.scaled_norm(&delta);
+            // A carried-over Jacobian whose correction grows (or is not
+            // finite) is refreshed here, at the current iterate, before its
+            // step is taken: a diverging step would move the iterate far
+            // away, where the refreshed Jacobian would then be built.
+            if !fresh && (corr > prev || !corr.is_finite()) {
+                let j = self.jacobian(model, d, &at, &a, &f.residual, stats);
+                delta = j.lu.solve(&(-r)).ok_or(StepError::NonFinite)?;
+                corr = self.scaled_norm(&delta);
+                *jac = Some(j);
+                fresh = true;
+            }
             if !corr.is_finite() {
                 return Err(StepError::NonFinite);
             }
@@ -252,8 +277,9 @@ impl Newmark {
 
     /// One step from `s`.
     ///
-    /// The Newton start is ẅ extrapolated linearly from the previous step's
-    /// `prev_wdd` when given (else ẅ of `s`); the reused Jacobian is `jac`.
+    /// The Newton start is ẅ₊ ≈ ẅ + [`PREDICTOR_SLOPE`] (ẅ − ẅ₋) from the
+    /// previous step's `prev_wdd` when given (else ẅ of `s`); the reused
+    /// Jacobian is `jac`.
     pub fn step(
         &self,
         model: &Model,
@@ -267,7 +293,7 @@ impl Newmark {
         let d = model.driver(t);
         let wp = s.w + s.wd * dt + s.wdd * (dt * dt * (0.5 - b));
         let vp = s.wd + s.wdd * (dt * (1.0 - g));
-        let guess = prev_wdd.map_or(s.wdd, |p| s.wdd * 2.0 - p);
+        let guess = prev_wdd.map_or(s.wdd, |p| s.wdd + (s.wdd - p) * PREDICTOR_SLOPE);
         let (w, wd, wdd, forces) = self.solve(
             model,
             &d,

@@ -15,7 +15,7 @@
 use super::aero::{term, Aero, StripMotion};
 use super::drive::Drive;
 use super::geometry::{gauss, strips, Station};
-use super::kinematics::{kin, Frame, Geom, Kin};
+use super::kinematics::{kin, normal, Frame, Geom, Kin, Local};
 use super::structure::{MassMoments, Plate};
 use super::{dof, DofMat, DofVec};
 use crate::params::{ParamError, Params, ThoraxModel};
@@ -160,7 +160,76 @@ impl Model {
     }
 
     /// Evaluate the equations of motion at (w, ẇ, ẅ) with driver state `d`.
+    ///
+    /// Per station this uses the projected kinematics of [`Local`] and
+    /// [`normal`] (no Jacobian columns are formed); the six aerodynamic terms of a strip act
+    /// along the same e_n, so they enter as one force F = Σ F_t and one
+    /// moment about the LE, Σ F_t ξ_t ([`Aero::strip_load`]):
+    /// Q = Δx (F J0ᵀe_n − Σ F_t ξ_t J1ᵀe_n).
+    /// [`Model::forces_reference`] is the term-by-term form it is tested
+    /// against.
     pub fn forces(&self, d: &Driver, w: &DofVec, wd: &DofVec, wdd: &DofVec) -> Forces {
+        let fr = Frame::new(w, wd);
+        let [m0, m1, m2] = self.mass.0;
+        let mut inertial = DofVec::zeros();
+        for st in &self.gauss {
+            let loc = Local::new(&self.geom, st, w, wd);
+            let (a0, a1) = loc.accel(&fr, wdd);
+            let b0 = (a0 * m0 + a1 * m1) * st.weight;
+            let b1 = (a0 * m1 + a1 * m2) * st.weight;
+            inertial += loc.project(&fr, &b0, &b1);
+        }
+        let mut aero = DofVec::zeros();
+        let mut lift = [0.0; 4];
+        if self.aero.rho > 0.0 {
+            // Q_aero accumulated by its nonzero rows (see `NormalKin`):
+            // φ_w, α, η (×N1, N2), ζ (×N1, N2); Q_u ≡ 0.
+            let (mut q_phi, mut q_alpha) = (0.0, 0.0);
+            let (mut q_eta, mut q_zeta) = ([0.0; 2], [0.0; 2]);
+            for st in &self.strips {
+                let nk = normal(&self.geom, st, w, wd, &fr);
+                let nn = st.shape.n;
+                let etadd = nn[0] * wdd[dof::ETA1] + nn[1] * wdd[dof::ETA2];
+                let zetadd = nn[0] * wdd[dof::ZETA1] + nn[1] * wdd[dof::ZETA2];
+                let [j0a, j0b, j0z] = nk.j0n;
+                let [j1a, j1b] = nk.j1n;
+                let m = StripMotion {
+                    v: nk.v,
+                    u: nk.u,
+                    omega: nk.omega,
+                    a: nk.k0n + j0a * wdd[dof::PHI_W] + j0b * wdd[dof::ALPHA] + j0z * zetadd,
+                    omega_dot: -(nk.k1n + j1a * wdd[dof::PHI_W] + j1b * wdd[dof::ALPHA] + etadd),
+                };
+                let load = self.aero.strip_load(&m);
+                let up = nk.up * st.weight;
+                for (l, p) in lift.iter_mut().zip(load.parts) {
+                    *l += p * up;
+                }
+                let (f, mo) = (load.force * st.weight, load.moment * st.weight);
+                q_phi += f * j0a - mo * j1a;
+                q_alpha += f * j0b - mo * j1b;
+                for k in 0..2 {
+                    q_eta[k] -= mo * nn[k];
+                    q_zeta[k] += f * j0z * nn[k];
+                }
+            }
+            aero = DofVec::from([
+                q_phi, q_alpha, q_eta[0], q_eta[1], 0.0, q_zeta[0], q_zeta[1],
+            ]);
+        }
+        let elastic = self.elastic_force(d, w);
+        Forces {
+            residual: inertial + elastic - aero,
+            inertial,
+            elastic,
+            aero,
+            lift,
+        }
+    }
+
+    /// [`Model::forces`] written term by term from the full Jacobian columns
+    /// of [`kin`] (the reference the fast form is tested against).
+    pub fn forces_reference(&self, d: &Driver, w: &DofVec, wd: &DofVec, wdd: &DofVec) -> Forces {
         let fr = Frame::new(w, wd);
         let mut inertial = DofVec::zeros();
         for st in &self.gauss {
