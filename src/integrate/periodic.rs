@@ -39,6 +39,9 @@ const STALL_CYCLES: usize = 8;
 /// Plain cycles marched after a stall, before mixing resumes.
 const PLAIN_CYCLES: usize = 4;
 
+/// Give up when the mismatch has not halved for this many cycles.
+const GIVE_UP_CYCLES: usize = 50;
+
 /// After an unstable periodic state, march plainly for the rest of the search.
 const PLAIN_AFTER_UNSTABLE: usize = usize::MAX;
 
@@ -184,6 +187,13 @@ pub fn steady_state(model: &Model, set: &PeriodicSettings) -> Result<Periodic, P
     let mut reached: Option<DVector<f64>> = None;
     let (mut best, mut since_best, mut plain_left) = (f64::INFINITY, 0, 0);
     let mut unstable = None;
+    // Progress: the lowest mismatch since the last start from rest, and the
+    // cycles since it last halved.
+    let (mut lowest, mut since_lowest) = (f64::INFINITY, 0);
+    let give_up = |cycles, residual, unstable: Option<f64>| match unstable {
+        Some(growth) => PeriodicError::Unstable { cycles, growth },
+        None => PeriodicError::NotPeriodic { cycles, residual },
+    };
     for cycle in 1..=set.max_cycles {
         let (w0, wd0) = scale.unpack(&x);
         let c = match run(model, &nm, set.steps_per_cycle, &w0, &wd0, &mut stats) {
@@ -219,9 +229,18 @@ pub fn steady_state(model: &Model, set: &PeriodicSettings) -> Result<Periodic, P
             anderson = Anderson::new(NDOF);
             plain_left = PLAIN_AFTER_UNSTABLE;
             (best, since_best) = (f64::INFINITY, 0);
+            (lowest, since_lowest) = (f64::INFINITY, 0);
             x = rest.clone();
             reached = None;
             continue;
+        }
+        if residual < 0.5 * lowest {
+            (lowest, since_lowest) = (residual, 0);
+        } else {
+            since_lowest += 1;
+            if since_lowest >= GIVE_UP_CYCLES {
+                return Err(give_up(cycle, lowest.min(residual), unstable));
+            }
         }
         if residual < best {
             best = residual;
@@ -257,14 +276,5 @@ pub fn steady_state(model: &Model, set: &PeriodicSettings) -> Result<Periodic, P
         };
         reached = Some(g);
     }
-    Err(match unstable {
-        Some(growth) => PeriodicError::Unstable {
-            cycles: set.max_cycles,
-            growth,
-        },
-        None => PeriodicError::NotPeriodic {
-            cycles: set.max_cycles,
-            residual,
-        },
-    })
+    Err(give_up(set.max_cycles, residual, unstable))
 }
