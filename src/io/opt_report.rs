@@ -13,6 +13,7 @@ use super::output::{create_out_dir, to_json, write_text, OutputError, VERSION};
 use super::plot::write_convergence_png;
 use super::ProblemFile;
 use crate::design::{Constraint, PowerMeasure, RunChoice, WingDesign};
+use crate::optimize::Evaluation;
 use crate::simulate::SimResult;
 
 /// One evaluated point, in physical units.
@@ -20,22 +21,32 @@ use crate::simulate::SimResult;
 pub struct PointReport {
     pub index: usize,
     pub variables: BTreeMap<&'static str, f64>,
+    /// Mean lift L̄ (absent when the simulation failed).
+    pub mean_lift_n: Option<f64>,
+    /// Net mean power P̄ (absent when the simulation failed).
+    pub mean_power_w: Option<f64>,
     /// PL with the problem's power measure (absent when the simulation failed).
     pub lift_per_power_n_per_w: Option<f64>,
     /// Normalised constraint values g ≥ 0, by name.
     pub constraints: BTreeMap<&'static str, f64>,
+    /// Largest normalised violation max(0, −g) (absent when the simulation failed).
+    pub violation: Option<f64>,
     pub feasible: bool,
     pub failure: Option<String>,
     /// The simulation's cycle means at this point.
     pub result: Option<SimResult>,
 }
 
-/// `summary.json` of a design run.
+/// `summary.json` of a design run: `best` is the best feasible point;
+/// when none is feasible (`feasible: false`), `least_violation` is the
+/// successful point closest to feasibility.
 #[derive(Debug, Serialize)]
 pub struct OptimizeReport<'a> {
     pub method: &'a str,
     pub evaluations: usize,
     pub stop_reason: &'a str,
+    /// Whether any evaluated point is feasible.
+    pub feasible: bool,
     pub feasible_evaluations: usize,
     pub failed_evaluations: usize,
     pub power: PowerMeasure,
@@ -51,6 +62,7 @@ pub struct OptimizeReport<'a> {
 pub fn point_report(design: &WingDesign, run: &OptRun, index: usize) -> Option<PointReport> {
     let rec = run.history.get(index)?;
     let eval = rec.outcome.as_ref().ok();
+    let result = design.result_at(&rec.x);
     Some(PointReport {
         index,
         variables: design
@@ -59,6 +71,8 @@ pub fn point_report(design: &WingDesign, run: &OptRun, index: usize) -> Option<P
             .map(|(v, _)| v.key())
             .zip(design.to_physical(&rec.x))
             .collect(),
+        mean_lift_n: result.as_ref().map(|r| r.mean_lift_n),
+        mean_power_w: result.as_ref().map(|r| r.mean_power_w),
         lift_per_power_n_per_w: eval.map(|e| e.objective),
         constraints: design
             .constraints()
@@ -66,9 +80,10 @@ pub fn point_report(design: &WingDesign, run: &OptRun, index: usize) -> Option<P
             .map(Constraint::name)
             .zip(eval.map(|e| e.constraints.clone()).unwrap_or_default())
             .collect(),
+        violation: eval.map(Evaluation::violation),
         feasible: rec.is_feasible(),
         failure: rec.outcome.as_ref().err().cloned(),
-        result: design.result_at(&rec.x),
+        result,
     })
 }
 
@@ -84,6 +99,7 @@ impl<'a> OptimizeReport<'a> {
             method: &run.method,
             evaluations: run.evaluations,
             stop_reason: &run.stop_reason,
+            feasible: run.best.is_some(),
             feasible_evaluations: run.feasible_count(),
             failed_evaluations: run.failed_count(),
             power: design.power(),
@@ -135,6 +151,14 @@ pub fn optimize_text(origin: &str, report: &OptimizeReport<'_>) -> String {
                 r.mean_positive_power_w,
                 p.lift_per_power_n_per_w.unwrap_or(f64::NAN)
             );
+        }
+        if let (false, Some(v)) = (p.feasible, p.violation) {
+            let g: Vec<String> = p
+                .constraints
+                .iter()
+                .map(|(k, g)| format!("g_{k} = {g:.4}"))
+                .collect();
+            let _ = writeln!(t, "    violation {v:.4} ({})", g.join(", "));
         }
         if let Some(f) = &p.failure {
             let _ = writeln!(t, "    failed: {f}");

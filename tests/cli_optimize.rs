@@ -1,0 +1,118 @@
+//! `flapopt optimize` through the binary, with a tiny budget and small
+//! numerics (12 strips, 200 steps per cycle, 8 simulations: a few seconds
+//! per run). Bad settings (budget 0, unknown method) are checked in
+//! `tests/cli.rs`.
+
+mod common;
+
+use common::{flapopt, scratch};
+
+/// Small numerics and budget shared by every run here.
+const SMALL: [&str; 6] = [
+    "--set",
+    "numerics.strips=12",
+    "--set",
+    "numerics.steps_per_cycle=200",
+    "--budget",
+    "8",
+];
+
+/// `flapopt optimize SMALL extra...`, which must succeed.
+fn optimize(extra: &[&str]) -> common::Run {
+    let mut args = vec!["optimize"];
+    args.extend(SMALL);
+    args.extend(extra);
+    let run = flapopt(&args);
+    assert!(run.success, "{args:?}: {}", run.stderr);
+    run
+}
+
+fn json(extra: &[&str]) -> serde_json::Value {
+    let mut args = vec!["--format", "json"];
+    args.extend(extra);
+    let run = optimize(&args);
+    serde_json::from_str(&run.stdout).expect("stdout is one JSON object")
+}
+
+#[test]
+fn json_report_has_the_documented_keys() {
+    let v = json(&["--method", "pso", "--seed", "3"]);
+    assert_eq!(v["method"], "pso");
+    assert_eq!(v["evaluations"], 8);
+    assert_eq!(v["stop_reason"], "budget");
+    assert_eq!(v["version"], env!("CARGO_PKG_VERSION"));
+    assert_eq!(v["problem"]["numerics"]["strips"], 12);
+    assert_eq!(v["settings"]["budget"], 8);
+    assert!(v["feasible"].is_boolean());
+    let best = if v["feasible"] == true {
+        &v["best"]
+    } else {
+        &v["least_violation"]
+    };
+    for key in ["k_alpha_nm_per_rad", "k_phi_nm_per_rad", "amplitude_deg"] {
+        assert!(best["variables"][key].is_number(), "best.variables.{key}");
+    }
+    let lift = best["mean_lift_n"].as_f64().expect("mean_lift_n");
+    let power = best["mean_power_w"].as_f64().expect("mean_power_w");
+    let pl = best["lift_per_power_n_per_w"]
+        .as_f64()
+        .expect("lift_per_power_n_per_w");
+    assert!(power > 0.0);
+    assert!((pl - lift / power).abs() <= 1e-12 * pl.abs(), "PL = L/P");
+    assert_eq!(best["feasible"], v["feasible"]);
+    let g = best["constraints"]["min_lift_n"].as_f64().expect("g");
+    assert!((g - (lift / 0.02 - 1.0)).abs() < 1e-12, "g = L/0.02 - 1");
+}
+
+#[test]
+fn out_dir_has_summary_history_and_plot() {
+    let dir = scratch("optimize-out");
+    let out = dir.join("run");
+    let out_arg = out.display().to_string();
+    let run = optimize(&["--out", &out_arg]);
+    assert!(run.stdout.contains("summary.json"), "{}", run.stdout);
+
+    let summary: serde_json::Value = serde_json::from_str(
+        &std::fs::read_to_string(out.join("summary.json")).expect("summary.json"),
+    )
+    .expect("summary.json is JSON");
+    assert_eq!(summary["method"], "surrogate", "the file's method");
+    let evaluations = summary["evaluations"].as_u64().expect("evaluations");
+    assert!((1..=8).contains(&evaluations));
+
+    let csv = std::fs::read_to_string(out.join("history.csv")).expect("history.csv");
+    let lines: Vec<&str> = csv.lines().collect();
+    assert!(lines[0].starts_with("index,k_alpha_nm_per_rad,k_phi_nm_per_rad,amplitude_deg,"));
+    assert_eq!(
+        lines.len() as u64,
+        evaluations + 1,
+        "one row per evaluation"
+    );
+    if let Some(i) = summary["best"]["index"].as_u64() {
+        let row = lines[i as usize + 1];
+        assert!(row.starts_with(&format!("{i},")), "{row}");
+        assert!(row.contains(",true,"), "best row is feasible: {row}");
+    }
+
+    let png = std::fs::read(out.join("convergence.png")).expect("convergence.png");
+    assert!(png.starts_with(b"\x89PNG\r\n\x1a\n"), "PNG signature");
+    std::fs::remove_dir_all(&dir).expect("clean up");
+}
+
+#[test]
+fn unreachable_lift_reports_the_least_violation() {
+    let v = json(&["--min-lift", "10"]);
+    assert_eq!(v["feasible"], false);
+    assert!(v["best"].is_null());
+    let least = &v["least_violation"];
+    let lift = least["mean_lift_n"].as_f64().expect("mean_lift_n");
+    let violation = least["violation"].as_f64().expect("violation");
+    // g = L̄/10 − 1 < 0, violation = −g.
+    assert!((violation - (1.0 - lift / 10.0)).abs() < 1e-12, "{least}");
+    assert!(violation > 0.9, "no design gets near 10 N: {violation}");
+    assert_eq!(v["constraints"][0]["limit"], 10.0);
+
+    let text = optimize(&["--min-lift", "10"]).stdout;
+    assert!(text.contains("no feasible point found"), "{text}");
+    assert!(text.contains("violation"), "{text}");
+}
