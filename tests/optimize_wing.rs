@@ -14,11 +14,12 @@
 //! lift constraint is active, and the optimizer can sit on it exactly).
 //!
 //! The landscape (print it with `--nocapture`) is not one smooth hill:
-//! below k_α ≈ 1.7e-4 the mean lift turns negative (PL jumps from ≈ −0.15 to ≈ +0.1 between two grid rows); lift
-//! reaches 0.02 N only for k_α ≳ 3.4e-4 at large amplitude, and PL falls
-//! with k_α there, so the optimum (PL ≈ 0.205 N/W) sits in the corner where
-//! the lift constraint meets the 80° amplitude bound. A few isolated grid
-//! points fail to simulate (no periodic state) inside otherwise smooth
+//! below k_α ≈ 1.7e-4 the mean lift turns negative (PL jumps from ≈ −0.15
+//! to ≈ +0.1 between two grid rows); lift reaches 0.02 N only for
+//! k_α ≳ 3.4e-4 at large amplitude, and PL falls with k_α there, so the
+//! optimum (PL ≈ 0.205 N/W) sits in the corner where the lift constraint
+//! meets the 80° amplitude bound. A few isolated grid points fail to
+//! simulate (no periodic state within 200 cycles) inside otherwise smooth
 //! regions; they count as infeasible. The whole file takes 80–130 s in
 //! release on the 2-core machine (~490 simulations).
 

@@ -1,0 +1,212 @@
+//! The optimizers on the wing: evaluations and wall time each method needs
+//! to come within 1 % of the best lift per power any method finds, and the
+//! parallel speedup of `pso` on 2 threads against 1.
+//!
+//! Problem: `problems/hawkmoth_benchmark.toml` as shipped (min_lift_n =
+//! 0.02 over k_α, k_φ and amplitude; seed 1, no start: the box centre).
+//!
+//! `cargo run --release --example optimize_benchmark [-- --quick] [-- --out FILE]`
+//! prints the markdown tables and writes them to `docs/optimize_benchmark.md`
+//! (or FILE). `--quick` uses reduced numerics (12 strips, 200 steps per
+//! cycle) instead of the file's (50, 400).
+
+use std::fmt::Write as _;
+use std::sync::Mutex;
+use std::time::{Duration, Instant};
+
+use anyhow::{bail, Context};
+use flapopt::design::WingDesign;
+use flapopt::io::problem::HAWKMOTH_BENCHMARK;
+use flapopt::io::{parse_overrides, ProblemFile};
+use flapopt::optimize::{optimize, Method, OptResult, Record, Settings};
+
+/// Simulation budget of each method in the table.
+fn budget(method: Method) -> usize {
+    match method {
+        Method::NelderMead => 300,
+        Method::Pso => 600,
+        Method::Surrogate | Method::Hybrid => 60,
+    }
+}
+
+/// Budget of the PSO runs timed on 1 and 2 threads (6 swarms of 15).
+const SPEEDUP_BUDGET: usize = 90;
+
+/// Accepted shortfall against the best PL found.
+const REL: f64 = 0.01;
+
+const QUICK: [&str; 2] = ["numerics.strips=12", "numerics.steps_per_cycle=200"];
+
+struct Options {
+    quick: bool,
+    out: String,
+}
+
+fn options() -> anyhow::Result<Options> {
+    let mut o = Options {
+        quick: false,
+        out: "docs/optimize_benchmark.md".to_string(),
+    };
+    let mut args = std::env::args().skip(1);
+    while let Some(a) = args.next() {
+        match a.as_str() {
+            "--quick" => o.quick = true,
+            "--out" => o.out = args.next().context("--out needs a file name")?,
+            _ => bail!("unknown argument {a:?}; expected --quick or --out FILE"),
+        }
+    }
+    Ok(o)
+}
+
+/// One timed optimizer run: the result and the wall time after each evaluation.
+struct Timed {
+    result: OptResult,
+    at: Vec<Duration>,
+    total: Duration,
+}
+
+fn run(design: &WingDesign, method: Method, budget: usize) -> anyhow::Result<Timed> {
+    let settings = Settings {
+        method,
+        budget,
+        seed: 1,
+        start: design.start(),
+        ..Settings::default()
+    };
+    let t0 = Instant::now();
+    let at = Mutex::new(Vec::new());
+    let observe = |_: &Record| {
+        at.lock()
+            .unwrap_or_else(|e| e.into_inner())
+            .push(t0.elapsed())
+    };
+    let result = optimize(design, &settings, Some(&observe))?;
+    let total = t0.elapsed();
+    let at = at.into_inner().unwrap_or_else(|e| e.into_inner());
+    Ok(Timed { result, at, total })
+}
+
+/// Best feasible PL of a run.
+fn best_pl(r: &OptResult) -> Option<f64> {
+    r.best_record().and_then(Record::objective)
+}
+
+/// 1-based index of the first feasible evaluation with PL ≥ target.
+fn first_within(r: &OptResult, target: f64) -> Option<usize> {
+    r.history
+        .iter()
+        .position(|h| h.is_feasible() && h.objective().is_some_and(|f| f >= target))
+        .map(|i| i + 1)
+}
+
+fn load_average() -> String {
+    std::fs::read_to_string("/proc/loadavg")
+        .map(|s| s.split_whitespace().take(3).collect::<Vec<_>>().join(" "))
+        .unwrap_or_else(|_| "?".to_string())
+}
+
+/// Wall time of a PSO run in a pool of `threads`.
+fn pso_on(design: &WingDesign, threads: usize) -> anyhow::Result<Duration> {
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()?;
+    Ok(pool
+        .install(|| run(design, Method::Pso, SPEEDUP_BUDGET))?
+        .total)
+}
+
+fn main() -> anyhow::Result<()> {
+    let o = options()?;
+    let sets: &[&str] = if o.quick { &QUICK } else { &[] };
+    let problem = ProblemFile::from_toml(HAWKMOTH_BENCHMARK, "hawkmoth", &parse_overrides(sets)?)?;
+    let design = WingDesign::new(&problem, None)?;
+    let numerics = &problem.params.numerics;
+    let load_before = load_average();
+
+    let mut runs = Vec::new();
+    for method in Method::ALL {
+        eprintln!("{method} (budget {}) ...", budget(method));
+        let t = run(&design, method, budget(method))?;
+        eprintln!(
+            "  {} evaluations in {:.1} s, best PL {:?}",
+            t.result.evaluations,
+            t.total.as_secs_f64(),
+            best_pl(&t.result)
+        );
+        runs.push((method, t));
+    }
+    let best = runs
+        .iter()
+        .filter_map(|(_, t)| best_pl(&t.result))
+        .fold(f64::NEG_INFINITY, f64::max);
+    if !best.is_finite() {
+        bail!("no method found a feasible design");
+    }
+    let target = (1.0 - REL) * best;
+
+    let mut out = String::new();
+    let _ = writeln!(
+        out,
+        "Hawkmoth benchmark, min_lift_n = 0.02 N, variables k_α, k_φ, amplitude; numerics: {} strips, {} steps per cycle{}. Best PL found by any method: **{best:.5} N/W**; target {target:.5} N/W (within 1 %). Machine: 2 cores, shared (load average {load_before} at the start).\n",
+        numerics.strips,
+        numerics.steps_per_cycle,
+        if o.quick { " (`--quick`)" } else { " (the file's)" },
+    );
+    let _ = writeln!(
+        out,
+        "| method | budget | evaluations | stop | best PL (N/W) | evaluations to 1 % | wall time to 1 % (s) | total wall time (s) |"
+    );
+    let _ = writeln!(out, "|---|---|---|---|---|---|---|---|");
+    let mut hits = Vec::new();
+    for (method, t) in &runs {
+        let hit = first_within(&t.result, target);
+        let time = hit.and_then(|i| t.at.get(i - 1));
+        let _ = writeln!(
+            out,
+            "| {method} | {} | {} | {} | {} | {} | {} | {:.1} |",
+            budget(*method),
+            t.result.evaluations,
+            t.result.stop_reason,
+            best_pl(&t.result).map_or("—".to_string(), |f| format!("{f:.5}")),
+            hit.map_or("—".to_string(), |i| i.to_string()),
+            time.map_or("—".to_string(), |d| format!("{:.1}", d.as_secs_f64())),
+            t.total.as_secs_f64(),
+        );
+        hits.push((*method, hit));
+    }
+    let hit_of = |m: Method| hits.iter().find(|(k, _)| *k == m).and_then(|(_, h)| *h);
+    let verdict = match (hit_of(Method::Surrogate), hit_of(Method::Pso)) {
+        (Some(s), Some(p)) => format!(
+            "surrogate: {s} evaluations, pso: {p} ({:.1}× as many); goal (≤ 60 and 10× fewer than pso) {}",
+            p as f64 / s as f64,
+            if s <= 60 && 10 * s <= p { "met" } else { "not met" }
+        ),
+        (Some(s), None) => format!(
+            "surrogate: {s} evaluations; pso did not get within 1 % in {} evaluations",
+            budget(Method::Pso)
+        ),
+        (None, _) => "surrogate did not get within 1 % in its budget: goal not met".to_string(),
+    };
+    let _ = writeln!(out, "\n{verdict}.\n");
+    print!("{out}");
+
+    eprintln!("pso speedup ({SPEEDUP_BUDGET} evaluations on 1 and 2 threads) ...");
+    let speedup_start = out.len();
+    let one = pso_on(&design, 1)?;
+    let two = pso_on(&design, 2)?;
+    let _ = writeln!(
+        out,
+        "PSO parallel speedup ({SPEEDUP_BUDGET} evaluations, swarm of 15 evaluated as one batch per iteration, rayon pool of N threads):\n\n| threads | wall time (s) | speedup |\n|---|---|---|\n| 1 | {:.1} | 1.00 |\n| 2 | {:.1} | {:.2} |\n\nLoad average at the end: {}. The speedup means something only on an otherwise idle machine (load average ≲ 1).",
+        one.as_secs_f64(),
+        two.as_secs_f64(),
+        one.as_secs_f64() / two.as_secs_f64(),
+        load_average()
+    );
+    print!("{}", &out[speedup_start..]);
+    let doc = format!(
+        "# Optimize benchmark\n\nGenerated by `cargo run --release --example optimize_benchmark{}`.\n\n{out}",
+        if o.quick { " -- --quick" } else { "" }
+    );
+    std::fs::write(&o.out, doc).with_context(|| format!("cannot write {}", o.out))?;
+    Ok(())
+}
