@@ -132,14 +132,14 @@ pub struct Numerics {
     /// Periodic-state solver.
     #[serde(default = "default_acceleration")]
     pub acceleration: Acceleration,
-    /// Cycles marched from a perturbed periodic state to test its stability
-    /// (0 skips the test).
+    /// Cycles marched from a perturbed periodic state to estimate its
+    /// stability (a diagnostic; 0, the default, skips it).
     #[serde(default = "default_stability_cycles")]
     pub stability_cycles: usize,
 }
 
 fn default_stability_cycles() -> usize {
-    3
+    0
 }
 
 fn default_quadrature_points() -> usize {

@@ -34,8 +34,8 @@ pub struct Stats {
     /// Steps per cycle actually used (the requested number, doubled once or
     /// twice when Newton–Raphson failed at it; see [`simulate_model`]).
     pub steps_per_cycle: usize,
-    /// Estimated growth per cycle of a small perturbation of the periodic
-    /// state (largest Floquet multiplier modulus); > 1 means unstable.
+    /// With `numerics.stability_cycles` > 0: estimated growth per cycle of a
+    /// small perturbation of the periodic state (a diagnostic; 0 if not run).
     pub orbit_growth: f64,
     /// Scaled cycle-start mismatch ‖X(T) − X(0)‖ of the final cycle.
     pub periodic_residual: f64,
@@ -107,8 +107,6 @@ pub enum SimError {
         iterations: usize,
         residual: f64,
     },
-    #[error("only unstable periodic states within {cycles} cycles (a perturbation grows {growth:.2}x per cycle): the wing does not settle")]
-    Unstable { cycles: usize, growth: f64 },
     #[error("no periodic state within {cycles} cycles (cycle-start mismatch {residual:.3e}, tolerance {tol:.1e})")]
     NotPeriodic {
         cycles: usize,
@@ -148,9 +146,6 @@ pub fn simulate_model(model: &Model, set: &PeriodicSettings) -> Result<SimResult
             Ok(mut p) => {
                 p.stats.steps_per_cycle = attempt.steps_per_cycle;
                 return Ok(reduce(p.cycle.series, p.stats, model.drive.frequency));
-            }
-            Err(PeriodicError::Unstable { cycles, growth }) => {
-                return Err(SimError::Unstable { cycles, growth })
             }
             Err(PeriodicError::NotPeriodic { cycles, residual }) => {
                 return Err(SimError::NotPeriodic {

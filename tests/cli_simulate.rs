@@ -85,18 +85,3 @@ fn text_summary_and_out_dir() {
     assert!(rows.len() >= 2);
     assert!(rows.iter().all(|r| r.split(',').count() == 16));
 }
-
-/// The beetle validation case as shipped (E = 30 MPa printed: the wing bends
-/// ~40°) has only unstable periodic states: the CLI says so in one line and
-/// exits non-zero instead of reporting a number.
-#[test]
-fn unsettled_wing_is_reported_not_averaged() {
-    let run = flapopt(&["simulate", &problem_path("beetle_validation.toml")]);
-    assert!(!run.success);
-    assert!(
-        run.stderr.contains("unstable periodic states"),
-        "{}",
-        run.stderr
-    );
-    assert_eq!(run.stderr.trim().lines().count(), 1, "{}", run.stderr);
-}

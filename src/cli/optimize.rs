@@ -6,6 +6,7 @@ use clap::Args;
 
 use super::{CliError, Format, ProblemArgs};
 use crate::design::{RunChoice, WingDesign};
+use crate::io::history::HistoryLog;
 use crate::io::opt_report::{optimize_text, write_optimize_outputs, OptimizeReport};
 use crate::io::output::{create_out_dir, to_json};
 use crate::io::{OptRecord, OptRun};
@@ -44,10 +45,21 @@ pub(super) fn run(args: &OptimizeArgs, stdout: &mut dyn Write) -> Result<(), Cli
         seed: args.seed,
     };
     let choice = RunChoice::resolve(problem.optimize.as_ref(), &cli).map_err(in_problem)?;
-    if let Some(dir) = &args.problem.out {
-        create_out_dir(dir)?;
-    }
-    let run = run_optimizer(&design, &choice, args.problem.format == Format::Text)?;
+    // With --out, history.csv grows as evaluations finish, so an interrupted
+    // run loses nothing; it is rewritten whole at the end.
+    let log = match &args.problem.out {
+        Some(dir) => {
+            create_out_dir(dir)?;
+            Some(HistoryLog::create(&dir.join("history.csv"), &design)?)
+        }
+        None => None,
+    };
+    let run = run_optimizer(
+        &design,
+        &choice,
+        args.problem.format == Format::Text,
+        log.as_ref(),
+    )?;
     let report = OptimizeReport::new(&design, &run, &choice, &problem, design.constraints());
     let written = match &args.problem.out {
         Some(dir) => write_optimize_outputs(dir, &design, &run, &report)?,
@@ -73,6 +85,7 @@ fn run_optimizer(
     design: &WingDesign,
     choice: &RunChoice,
     show_progress: bool,
+    log: Option<&HistoryLog<'_>>,
 ) -> Result<OptRun, CliError> {
     let mut settings = Settings {
         start: design.start(),
@@ -88,7 +101,14 @@ fn run_optimizer(
         settings.seed = s;
     }
     let progress = Progress::new(Some(settings.budget), show_progress);
+    let log_failure = std::sync::Mutex::new(None);
     let on_record = |r: &Record| {
+        if let Some(Err(e)) = log.map(|l| l.append(&r.x, &r.outcome)) {
+            log_failure
+                .lock()
+                .unwrap_or_else(|p| p.into_inner())
+                .get_or_insert(e);
+        }
         progress.record(
             r.outcome
                 .as_ref()
@@ -100,6 +120,9 @@ fn run_optimizer(
     let result = optimize(design, &settings, Some(&on_record));
     progress.finish();
     let r = result?;
+    if let Some(e) = log_failure.into_inner().unwrap_or_else(|p| p.into_inner()) {
+        return Err(e.into());
+    }
     Ok(OptRun {
         method: r.method.name().to_string(),
         evaluations: r.evaluations,

@@ -12,13 +12,11 @@
 //! each cycle differs, and `tests/periodic.rs` shows L̄ and P̄ agree.
 //!
 //! Mixing can also converge to an unstable periodic state, which the wing
-//! would leave. Every converged state is therefore probed: a small
-//! perturbation is marched a few cycles ([`orbit_growth`]); if it grows, the
-//! search starts again from rest with plain marching, which can only settle
-//! on a stable state. If none is found, the error says that only unstable
-//! periodic states exist. Strongly nonlinear wings (e.g. the beetle case,
-//! bending ~40°) can have several stable periodic states; the one reported is
-//! the one this search reaches.
+//! would leave, and strongly nonlinear wings (e.g. the beetle case, bending
+//! ~40°) can have several periodic states. A positive
+//! `numerics.stability_cycles` probes the converged state ([`orbit_growth`])
+//! and reports the estimate in `Stats::orbit_growth`; it is a diagnostic,
+//! not a verdict (see docs/numerics.md).
 
 use nalgebra::DVector;
 
@@ -42,9 +40,6 @@ const PLAIN_CYCLES: usize = 4;
 /// Give up when the mismatch has not halved for this many cycles.
 const GIVE_UP_CYCLES: usize = 50;
 
-/// After an unstable periodic state, march plainly for the rest of the search.
-const PLAIN_AFTER_UNSTABLE: usize = usize::MAX;
-
 /// Periodic-search settings.
 #[derive(Clone, Copy, Debug)]
 pub struct PeriodicSettings {
@@ -57,10 +52,6 @@ pub struct PeriodicSettings {
     pub stability_cycles: usize,
 }
 
-/// Largest accepted growth per cycle of the stability probe (a margin above
-/// the neutral ρ = 1 for estimation noise).
-pub const STABLE_GROWTH: f64 = 1.2;
-
 /// Size of the stability probe's perturbation (scaled units).
 const PROBE: f64 = 1e-5;
 
@@ -68,8 +59,9 @@ const PROBE: f64 = 1e-5;
 /// with d_j = ‖Φʲ(x* + δ) − x*‖, ρ = (d_k / d_1)^(1/(k−1)), an estimate of
 /// the largest Floquet multiplier's modulus (the first cycle is skipped: in
 /// the scaled norm a displacement of a stiff mode reappears as a much larger
-/// rate, which is no growth). ρ > 1: the orbit is unstable, the wing does
-/// not settle on it. The probe δ has every component ±PROBE. Returns NaN if
+/// rate, which is no growth). ρ well above 1 suggests an unstable orbit;
+/// lightly damped stiff modes (twist, a stiff thorax spring), which the
+/// trapezoidal rule leaves undamped, make values up to ~1.6 inconclusive. The probe δ has every component ±PROBE. Returns NaN if
 /// a probe cycle fails.
 fn orbit_growth(
     model: &Model,
@@ -113,19 +105,8 @@ fn orbit_growth(
 /// Why no periodic state was found.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum PeriodicError {
-    Step {
-        cycle: usize,
-        error: CycleError,
-    },
-    NotPeriodic {
-        cycles: usize,
-        residual: f64,
-    },
-    /// Only unstable periodic states were found (growth per cycle).
-    Unstable {
-        cycles: usize,
-        growth: f64,
-    },
+    Step { cycle: usize, error: CycleError },
+    NotPeriodic { cycles: usize, residual: f64 },
 }
 
 /// The converged cycle (started from the periodic state) and the counters.
@@ -178,22 +159,16 @@ pub fn steady_state(model: &Model, set: &PeriodicSettings) -> Result<Periodic, P
     let (mut w, mut wd) = (DofVec::zeros(), DofVec::zeros());
     let d0 = model.driver(0.0);
     model.prescribe(&d0, &mut w, &mut wd, &mut DofVec::zeros());
-    let rest = scale.pack(&w, &wd);
-    let mut x = rest.clone();
+    let mut x = scale.pack(&w, &wd);
     let mut anderson = Anderson::new(NDOF);
     let mut residual = f64::INFINITY;
     // The end state of the last completed cycle: a state the wing really
     // reaches, to fall back on when a mixed start state fails.
     let mut reached: Option<DVector<f64>> = None;
     let (mut best, mut since_best, mut plain_left) = (f64::INFINITY, 0, 0);
-    let mut unstable = None;
-    // Progress: the lowest mismatch since the last start from rest, and the
-    // cycles since it last halved.
+    // Progress: the lowest mismatch, and the cycles since it last halved.
     let (mut lowest, mut since_lowest) = (f64::INFINITY, 0);
-    let give_up = |cycles, residual, unstable: Option<f64>| match unstable {
-        Some(growth) => PeriodicError::Unstable { cycles, growth },
-        None => PeriodicError::NotPeriodic { cycles, residual },
-    };
+    let give_up = |cycles, residual| PeriodicError::NotPeriodic { cycles, residual };
     for cycle in 1..=set.max_cycles {
         let (w0, wd0) = scale.unpack(&x);
         let c = match run(model, &nm, set.steps_per_cycle, &w0, &wd0, &mut stats) {
@@ -217,29 +192,15 @@ pub fn steady_state(model: &Model, set: &PeriodicSettings) -> Result<Periodic, P
             if set.stability_cycles == 0 {
                 return Ok(Periodic { cycle: c, stats });
             }
-            let growth = orbit_growth(model, &nm, set, &scale, &g, &mut stats);
-            stats.orbit_growth = growth;
-            if growth <= STABLE_GROWTH {
-                return Ok(Periodic { cycle: c, stats });
-            }
-            // An unstable periodic state (the mixing can converge to one):
-            // the wing would leave it. Start again from rest and march
-            // plainly, as the wing itself would, to a stable state if any.
-            unstable = Some(growth);
-            anderson = Anderson::new(NDOF);
-            plain_left = PLAIN_AFTER_UNSTABLE;
-            (best, since_best) = (f64::INFINITY, 0);
-            (lowest, since_lowest) = (f64::INFINITY, 0);
-            x = rest.clone();
-            reached = None;
-            continue;
+            stats.orbit_growth = orbit_growth(model, &nm, set, &scale, &g, &mut stats);
+            return Ok(Periodic { cycle: c, stats });
         }
         if residual < 0.5 * lowest {
             (lowest, since_lowest) = (residual, 0);
         } else {
             since_lowest += 1;
             if since_lowest >= GIVE_UP_CYCLES {
-                return Err(give_up(cycle, lowest.min(residual), unstable));
+                return Err(give_up(cycle, lowest.min(residual)));
             }
         }
         if residual < best {
@@ -276,5 +237,5 @@ pub fn steady_state(model: &Model, set: &PeriodicSettings) -> Result<Periodic, P
         };
         reached = Some(g);
     }
-    Err(give_up(set.max_cycles, residual, unstable))
+    Err(give_up(set.max_cycles, residual))
 }

@@ -1,10 +1,13 @@
 //! `history.csv`: one row per evaluation of a design run.
 
-use std::path::Path;
+use std::fs::File;
+use std::path::{Path, PathBuf};
+use std::sync::Mutex;
 
 use super::opt_run::OptRun;
 use super::output::OutputError;
 use crate::design::WingDesign;
+use crate::optimize::Evaluation;
 
 /// The header of `history.csv` for `design`.
 pub fn history_header(design: &WingDesign) -> Vec<String> {
@@ -29,37 +32,79 @@ pub fn history_header(design: &WingDesign) -> Vec<String> {
     h
 }
 
-/// The rows of `history.csv`: variables in physical units, the simulation's
-/// means (empty when it failed), PL with the problem's power measure, the
-/// normalised constraints, feasibility and the failure reason.
-pub fn history_rows(design: &WingDesign, run: &OptRun) -> Vec<Vec<String>> {
+/// One row of `history.csv`: index, variables in physical units, the
+/// simulation's means (empty when it failed), PL with the problem's power
+/// measure, the normalised constraints, feasibility and the failure reason.
+pub fn history_row(
+    design: &WingDesign,
+    index: usize,
+    x: &[f64],
+    outcome: &Result<Evaluation, String>,
+) -> Vec<String> {
     let cell = |v: Option<f64>| v.map_or_else(String::new, |v| v.to_string());
+    let mut row = vec![index.to_string()];
+    row.extend(design.to_physical(x).into_iter().map(|v| v.to_string()));
+    let r = design.result_at(x);
+    row.push(cell(r.as_ref().map(|r| r.mean_lift_n)));
+    row.push(cell(r.as_ref().map(|r| r.mean_power_w)));
+    row.push(cell(r.as_ref().map(|r| r.mean_positive_power_w)));
+    let eval = outcome.as_ref().ok();
+    row.push(cell(eval.map(|e| e.objective)));
+    row.extend(
+        (0..design.constraints().len())
+            .map(|k| cell(eval.and_then(|e| e.constraints.get(k).copied()))),
+    );
+    row.push(eval.is_some_and(Evaluation::is_feasible).to_string());
+    row.push(outcome.as_ref().err().cloned().unwrap_or_default());
+    row
+}
+
+/// The rows of `history.csv` for a finished run.
+pub fn history_rows(design: &WingDesign, run: &OptRun) -> Vec<Vec<String>> {
     run.history
         .iter()
         .enumerate()
-        .map(|(i, rec)| {
-            let mut row = vec![i.to_string()];
-            row.extend(
-                design
-                    .to_physical(&rec.x)
-                    .into_iter()
-                    .map(|v| v.to_string()),
-            );
-            let r = design.result_at(&rec.x);
-            row.push(cell(r.as_ref().map(|r| r.mean_lift_n)));
-            row.push(cell(r.as_ref().map(|r| r.mean_power_w)));
-            row.push(cell(r.as_ref().map(|r| r.mean_positive_power_w)));
-            let eval = rec.outcome.as_ref().ok();
-            row.push(cell(eval.map(|e| e.objective)));
-            row.extend(
-                (0..design.constraints().len())
-                    .map(|k| cell(eval.and_then(|e| e.constraints.get(k).copied()))),
-            );
-            row.push(rec.is_feasible().to_string());
-            row.push(rec.outcome.as_ref().err().cloned().unwrap_or_default());
-            row
-        })
+        .map(|(i, rec)| history_row(design, i, &rec.x, &rec.outcome))
         .collect()
+}
+
+/// `history.csv` written row by row while the optimizer runs, flushed after
+/// each evaluation, so an interrupted run keeps every finished simulation.
+/// Safe to call from the optimizer's worker threads.
+pub struct HistoryLog<'a> {
+    design: &'a WingDesign,
+    path: PathBuf,
+    inner: Mutex<(csv::Writer<File>, usize)>,
+}
+
+impl<'a> HistoryLog<'a> {
+    /// Create `path` and write the header.
+    pub fn create(path: &Path, design: &'a WingDesign) -> Result<Self, OutputError> {
+        let mut w = csv::Writer::from_path(path).map_err(|e| OutputError::write(path, e))?;
+        w.write_record(history_header(design))
+            .and_then(|()| w.flush().map_err(csv::Error::from))
+            .map_err(|e| OutputError::write(path, e))?;
+        Ok(HistoryLog {
+            design,
+            path: path.to_path_buf(),
+            inner: Mutex::new((w, 0)),
+        })
+    }
+
+    /// Append one evaluation (in the order the optimizer records them).
+    pub fn append(
+        &self,
+        x: &[f64],
+        outcome: &Result<Evaluation, String>,
+    ) -> Result<(), OutputError> {
+        let mut guard = self.inner.lock().unwrap_or_else(|p| p.into_inner());
+        let (w, n) = &mut *guard;
+        let row = history_row(self.design, *n, x, outcome);
+        *n += 1;
+        w.write_record(row)
+            .and_then(|()| w.flush().map_err(csv::Error::from))
+            .map_err(|e| OutputError::write(&self.path, e))
+    }
 }
 
 /// Write `history.csv` of `run` to `path`.
