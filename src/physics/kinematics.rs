@@ -73,22 +73,73 @@ pub struct Geom {
     pub root_offset: f64,
 }
 
+/// The deformed state of one station: its twist η, bending ζ and stretch
+/// s = 1 + u/R with their rates, and the strip's leading-edge point p0, unit
+/// chord vector p1, normal e_n and m = p1 × e_n = B e_x (body frame). The one
+/// place every kinematic form below starts from.
+#[derive(Clone, Copy, Debug)]
+struct Pose {
+    x0: f64,
+    nn: [f64; 2],
+    s: f64,
+    sd: f64,
+    etad: f64,
+    zetad: f64,
+    se: f64,
+    ce: f64,
+    sz: f64,
+    cz: f64,
+    p0: Vec3,
+    p1: Vec3,
+    n: Vec3,
+    m: Vec3,
+}
+
+impl Pose {
+    fn new(g: &Geom, st: &Station, w: &DofVec, wd: &DofVec) -> Pose {
+        let nn = st.shape.n;
+        let x0 = st.x0;
+        let at = |v: &DofVec, i: usize| nn[0] * v[i] + nn[1] * v[i + 1];
+        let s = 1.0 + w[dof::U] / g.span;
+        let (se, ce) = super::sin_cos(at(w, dof::ETA1));
+        let (sz, cz) = super::sin_cos(at(w, dof::ZETA1));
+        Pose {
+            x0,
+            nn,
+            s,
+            sd: wd[dof::U] / g.span,
+            etad: at(wd, dof::ETA1),
+            zetad: at(wd, dof::ZETA1),
+            se,
+            ce,
+            sz,
+            cz,
+            p0: Vec3::new(g.root_offset + s * x0 * cz, 0.0, s * x0 * sz),
+            p1: Vec3::new(-sz * se, ce, cz * se),
+            n: Vec3::new(-sz * ce, -se, cz * ce),
+            m: Vec3::new(cz, 0.0, sz),
+        }
+    }
+}
+
 /// Station kinematics at state (w, ẇ).
 pub fn kin(g: &Geom, st: &Station, w: &DofVec, wd: &DofVec, fr: &Frame) -> Kin {
-    let Shape { n: nn, .. } = st.shape;
-    let x0 = st.x0;
-    let eta = nn[0] * w[dof::ETA1] + nn[1] * w[dof::ETA2];
-    let zeta = nn[0] * w[dof::ZETA1] + nn[1] * w[dof::ZETA2];
-    let s = 1.0 + w[dof::U] / g.span;
-    let etad = nn[0] * wd[dof::ETA1] + nn[1] * wd[dof::ETA2];
-    let zetad = nn[0] * wd[dof::ZETA1] + nn[1] * wd[dof::ZETA2];
-    let sd = wd[dof::U] / g.span;
-    let (se, ce) = eta.sin_cos();
-    let (sz, cz) = zeta.sin_cos();
-
-    let p0 = Vec3::new(g.root_offset + s * x0 * cz, 0.0, s * x0 * sz);
-    let p1 = Vec3::new(-sz * se, ce, cz * se);
-    let n = Vec3::new(-sz * ce, -se, cz * ce);
+    let Pose {
+        x0,
+        nn,
+        s,
+        sd,
+        etad,
+        zetad,
+        se,
+        ce,
+        sz,
+        cz,
+        p0,
+        p1,
+        n,
+        ..
+    } = Pose::new(g, st, w, wd);
     // Shape derivatives of p0, p1.
     let p0_s = Vec3::new(x0 * cz, 0.0, x0 * sz);
     let p0_z = Vec3::new(-s * x0 * sz, 0.0, s * x0 * cz);
@@ -246,22 +297,23 @@ impl NormalKin {
 /// where ṗ0 × e_n = s x0 ζ̇ sin η m − x0 ṡ p1 (from ∂p0/∂ζ = s x0 m_ζ,
 /// m_ζ × e_n = sin η m, m × e_n = −p1) and e_n·p0 = −r0 sin ζ cos η.
 pub fn normal(g: &Geom, st: &Station, w: &DofVec, wd: &DofVec, fr: &Frame) -> NormalKin {
-    let nn = st.shape.n;
-    let x0 = st.x0;
-    let eta = nn[0] * w[dof::ETA1] + nn[1] * w[dof::ETA2];
-    let zeta = nn[0] * w[dof::ZETA1] + nn[1] * w[dof::ZETA2];
-    let s = 1.0 + w[dof::U] / g.span;
-    let etad = nn[0] * wd[dof::ETA1] + nn[1] * wd[dof::ETA2];
-    let zd = nn[0] * wd[dof::ZETA1] + nn[1] * wd[dof::ZETA2];
-    let sd = wd[dof::U] / g.span;
-    let (se, ce) = super::sin_cos(eta);
-    let (sz, cz) = super::sin_cos(zeta);
+    let Pose {
+        x0,
+        s,
+        sd,
+        etad,
+        zetad: zd,
+        se,
+        ce,
+        sz,
+        p0,
+        p1,
+        n,
+        m,
+        ..
+    } = Pose::new(g, st, w, wd);
     let r0 = g.root_offset;
     let sx = s * x0;
-    let m = Vec3::new(cz, 0.0, sz);
-    let p0 = Vec3::new(r0 + sx * cz, 0.0, sx * sz);
-    let p1 = Vec3::new(-sz * se, ce, cz * se);
-    let n = Vec3::new(-sz * ce, -se, cz * ce);
     let c0 = p0.cross(&n);
     let om = fr.omega;
     let (om_n, om_m, om_p1) = (om.dot(&n), om.dot(&m), om.dot(&p1));
@@ -284,20 +336,22 @@ pub fn normal(g: &Geom, st: &Station, w: &DofVec, wd: &DofVec, fr: &Frame) -> No
 
 impl Local {
     pub fn new(g: &Geom, st: &Station, w: &DofVec, wd: &DofVec) -> Local {
-        let nn = st.shape.n;
-        let x0 = st.x0;
-        let eta = nn[0] * w[dof::ETA1] + nn[1] * w[dof::ETA2];
-        let zeta = nn[0] * w[dof::ZETA1] + nn[1] * w[dof::ZETA2];
-        let s = 1.0 + w[dof::U] / g.span;
-        let etad = nn[0] * wd[dof::ETA1] + nn[1] * wd[dof::ETA2];
-        let zetad = nn[0] * wd[dof::ZETA1] + nn[1] * wd[dof::ZETA2];
-        let sd = wd[dof::U] / g.span;
-        let (se, ce) = super::sin_cos(eta);
-        let (sz, cz) = super::sin_cos(zeta);
-        let m = Vec3::new(cz, 0.0, sz);
-        let p0 = Vec3::new(g.root_offset + s * x0 * cz, 0.0, s * x0 * sz);
-        let p1 = Vec3::new(-sz * se, ce, cz * se);
-        let n = Vec3::new(-sz * ce, -se, cz * ce);
+        let Pose {
+            x0,
+            nn,
+            s,
+            sd,
+            etad,
+            zetad,
+            se,
+            ce,
+            sz,
+            cz,
+            p0,
+            p1,
+            n,
+            m,
+        } = Pose::new(g, st, w, wd);
         let p0_z = Vec3::new(-s * x0 * sz, 0.0, s * x0 * cz);
         let p0_s = x0 * m;
         let p1_z = -se * m;
