@@ -9,8 +9,7 @@ use crate::design::{RunChoice, WingDesign};
 use crate::io::history::HistoryLog;
 use crate::io::opt_report::{optimize_text, write_optimize_outputs, OptimizeReport};
 use crate::io::output::{create_out_dir, to_json};
-use crate::io::{OptRecord, OptRun};
-use crate::optimize::{optimize, Record, Settings};
+use crate::optimize::{optimize, OptResult, Record, Settings};
 
 use super::progress::Progress;
 
@@ -86,7 +85,7 @@ fn run_optimizer(
     choice: &RunChoice,
     show_progress: bool,
     log: Option<&HistoryLog<'_>>,
-) -> Result<OptRun, CliError> {
+) -> Result<OptResult, CliError> {
     let mut settings = Settings {
         start: design.start(),
         ..Settings::default()
@@ -123,19 +122,5 @@ fn run_optimizer(
     if let Some(e) = log_failure.into_inner().unwrap_or_else(|p| p.into_inner()) {
         return Err(e.into());
     }
-    Ok(OptRun {
-        method: r.method.name().to_string(),
-        evaluations: r.evaluations,
-        stop_reason: r.stop_reason.to_string(),
-        best: r.best,
-        least_violation: r.least_violation,
-        history: r
-            .history
-            .into_iter()
-            .map(|rec| OptRecord {
-                x: rec.x,
-                outcome: rec.outcome,
-            })
-            .collect(),
-    })
+    Ok(r)
 }

@@ -4,10 +4,10 @@ use std::fs::File;
 use std::path::{Path, PathBuf};
 use std::sync::Mutex;
 
-use super::opt_run::OptRun;
 use super::output::OutputError;
 use crate::design::WingDesign;
 use crate::optimize::Evaluation;
+use crate::optimize::OptResult;
 
 /// The header of `history.csv` for `design`.
 pub fn history_header(design: &WingDesign) -> Vec<String> {
@@ -60,7 +60,7 @@ pub fn history_row(
 }
 
 /// The rows of `history.csv` for a finished run.
-pub fn history_rows(design: &WingDesign, run: &OptRun) -> Vec<Vec<String>> {
+pub fn history_rows(design: &WingDesign, run: &OptResult) -> Vec<Vec<String>> {
     run.history
         .iter()
         .enumerate()
@@ -111,7 +111,7 @@ impl<'a> HistoryLog<'a> {
 pub fn write_history_csv(
     path: &Path,
     design: &WingDesign,
-    run: &OptRun,
+    run: &OptResult,
 ) -> Result<(), OutputError> {
     let mut w = csv::Writer::from_path(path).map_err(|e| OutputError::write(path, e))?;
     w.write_record(history_header(design))

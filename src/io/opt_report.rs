@@ -8,12 +8,12 @@ use std::path::{Path, PathBuf};
 use serde::Serialize;
 
 use super::history::write_history_csv;
-use super::opt_run::OptRun;
 use super::output::{create_out_dir, to_json, write_text, OutputError, VERSION};
 use super::plot::write_convergence_png;
 use super::ProblemFile;
 use crate::design::{Constraint, PowerMeasure, RunChoice, WingDesign};
 use crate::optimize::Evaluation;
+use crate::optimize::{Method, OptResult, StopReason};
 use crate::simulate::SimResult;
 
 /// One evaluated point, in physical units.
@@ -42,9 +42,9 @@ pub struct PointReport {
 /// successful point closest to feasibility.
 #[derive(Debug, Serialize)]
 pub struct OptimizeReport<'a> {
-    pub method: &'a str,
+    pub method: Method,
     pub evaluations: usize,
-    pub stop_reason: &'a str,
+    pub stop_reason: StopReason,
     /// Whether any evaluated point is feasible.
     pub feasible: bool,
     pub feasible_evaluations: usize,
@@ -59,7 +59,7 @@ pub struct OptimizeReport<'a> {
 }
 
 /// The report of entry `index` of `run`, if it exists.
-pub fn point_report(design: &WingDesign, run: &OptRun, index: usize) -> Option<PointReport> {
+pub fn point_report(design: &WingDesign, run: &OptResult, index: usize) -> Option<PointReport> {
     let rec = run.history.get(index)?;
     let eval = rec.outcome.as_ref().ok();
     let result = design.result_at(&rec.x);
@@ -90,15 +90,15 @@ pub fn point_report(design: &WingDesign, run: &OptRun, index: usize) -> Option<P
 impl<'a> OptimizeReport<'a> {
     pub fn new(
         design: &WingDesign,
-        run: &'a OptRun,
+        run: &'a OptResult,
         settings: &'a RunChoice,
         problem: &'a ProblemFile,
         constraints: &'a [Constraint],
     ) -> Self {
         OptimizeReport {
-            method: &run.method,
+            method: run.method,
             evaluations: run.evaluations,
-            stop_reason: &run.stop_reason,
+            stop_reason: run.stop_reason,
             feasible: run.best.is_some(),
             feasible_evaluations: run.feasible_count(),
             failed_evaluations: run.failed_count(),
@@ -181,7 +181,7 @@ pub fn optimize_text(origin: &str, report: &OptimizeReport<'_>) -> String {
 pub fn write_optimize_outputs(
     dir: &Path,
     design: &WingDesign,
-    run: &OptRun,
+    run: &OptResult,
     report: &OptimizeReport<'_>,
 ) -> Result<Vec<PathBuf>, OutputError> {
     create_out_dir(dir)?;
@@ -197,7 +197,7 @@ pub fn write_optimize_outputs(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::io::opt_run::tests::sample_run;
+    use crate::io::fixtures::tests::sample_run;
     use crate::io::problem::HAWKMOTH_BENCHMARK;
 
     #[test]

@@ -9,8 +9,8 @@ use std::sync::OnceLock;
 use plotters::prelude::*;
 use plotters::style::{register_font, FontStyle};
 
-use super::opt_run::OptRun;
 use super::output::OutputError;
+use crate::optimize::OptResult;
 
 /// The embedded font (see `assets/DejaVuSans.LICENSE.txt`).
 const FONT: &[u8] = include_bytes!("../../assets/DejaVuSans.ttf");
@@ -28,12 +28,12 @@ fn ensure_font() -> Result<(), String> {
 }
 
 /// Draw the convergence plot of `run` into the PNG file `path`.
-pub fn write_convergence_png(path: &Path, run: &OptRun) -> Result<(), OutputError> {
+pub fn write_convergence_png(path: &Path, run: &OptResult) -> Result<(), OutputError> {
     ensure_font().map_err(|e| OutputError::write(path, e))?;
     draw(path, run).map_err(|e| OutputError::write(path, e))
 }
 
-fn draw(path: &Path, run: &OptRun) -> Result<(), Box<dyn std::error::Error>> {
+fn draw(path: &Path, run: &OptResult) -> Result<(), Box<dyn std::error::Error>> {
     let best = run.best_so_far();
     let evaluated: Vec<(usize, f64, bool)> = run
         .history
@@ -127,7 +127,7 @@ fn draw(path: &Path, run: &OptRun) -> Result<(), Box<dyn std::error::Error>> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::io::opt_run::tests::sample_run;
+    use crate::io::fixtures::tests::sample_run;
 
     #[test]
     fn draws_a_png() {

@@ -70,6 +70,30 @@ pub struct OptResult {
 }
 
 impl OptResult {
+    /// Best feasible objective after each evaluation (`None` before the first).
+    pub fn best_so_far(&self) -> Vec<Option<f64>> {
+        let mut best: Option<f64> = None;
+        self.history
+            .iter()
+            .map(|r| {
+                if let (true, Some(f)) = (r.is_feasible(), r.objective()) {
+                    best = Some(best.map_or(f, |b| b.max(f)));
+                }
+                best
+            })
+            .collect()
+    }
+
+    /// Evaluations that are feasible.
+    pub fn feasible_count(&self) -> usize {
+        self.history.iter().filter(|r| r.is_feasible()).count()
+    }
+
+    /// Evaluations that failed.
+    pub fn failed_count(&self) -> usize {
+        self.history.iter().filter(|r| r.outcome.is_err()).count()
+    }
+
     /// The best feasible record.
     pub fn best_record(&self) -> Option<&Record> {
         self.best.map(|i| &self.history[i])
