@@ -122,3 +122,32 @@ pub fn write_history_csv(
     }
     w.flush().map_err(|e| OutputError::write(path, e))
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::io::fixtures::tests::sample_run;
+    use crate::io::problem::{ProblemFile, HAWKMOTH_BENCHMARK};
+
+    /// Rows logged one by one are on disk at once (before the run ends) and
+    /// equal the rows of the finished run's history.csv.
+    #[test]
+    fn log_keeps_each_row_as_it_arrives() {
+        let problem = ProblemFile::from_toml(HAWKMOTH_BENCHMARK, "t", &[]).unwrap();
+        let design = WingDesign::new(&problem, None).unwrap();
+        let run = sample_run();
+        let path = std::env::temp_dir().join(format!("flapopt-log-{}.csv", std::process::id()));
+        let log = HistoryLog::create(&path, &design).unwrap();
+        let rows = history_rows(&design, &run);
+        for (k, rec) in run.history.iter().enumerate() {
+            log.append(&rec.x, &rec.outcome).unwrap();
+            let on_disk: Vec<Vec<String>> = csv::Reader::from_path(&path)
+                .unwrap()
+                .records()
+                .map(|r| r.unwrap().iter().map(String::from).collect())
+                .collect();
+            assert_eq!(on_disk, rows[..=k], "after {} rows", k + 1);
+        }
+        std::fs::remove_file(&path).ok();
+    }
+}
