@@ -22,7 +22,7 @@ use flapopt::integrate::newmark::Newmark;
 use flapopt::params::{Params, ThoraxModel};
 use flapopt::physics::model::Model;
 use flapopt::physics::{dof, DofVec};
-use flapopt::simulate::{SimError, SimResult, TimeSeries};
+use flapopt::simulate::{half_range_deg, mean, SimError, SimResult, TimeSeries};
 use flapopt::test_models::{beetle, hawkmoth};
 
 /// Printed values of MODEL.md §6 that the shipped files read differently.
@@ -221,21 +221,8 @@ fn pct(x: f64) -> String {
 
 // ---------------------------------------------------------------- analysis
 
-fn half_range_deg(x: &[f64]) -> f64 {
-    let (lo, hi) = x
-        .iter()
-        .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), &v| {
-            (l.min(v), h.max(v))
-        });
-    0.5 * (hi - lo).to_degrees()
-}
-
 fn abs_max_deg(x: &[f64]) -> f64 {
     x.iter().fold(0.0f64, |m, v| m.max(v.abs())).to_degrees()
-}
-
-fn mean(x: &[f64]) -> f64 {
-    x.iter().sum::<f64>() / x.len() as f64
 }
 
 /// Complex coefficient (re, im) of harmonic `n` of a periodic series, scaled

@@ -188,11 +188,13 @@ fn step_error(cycle: usize, e: CycleError) -> SimError {
     }
 }
 
-fn mean(x: &[f64]) -> f64 {
+/// Mean of a series.
+pub fn mean(x: &[f64]) -> f64 {
     x.iter().sum::<f64>() / x.len() as f64
 }
 
-fn half_range_deg(x: &[f64]) -> f64 {
+/// Half the peak-to-peak range of an angle series, in degrees.
+pub fn half_range_deg(x: &[f64]) -> f64 {
     let (lo, hi) = x
         .iter()
         .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), &v| {
