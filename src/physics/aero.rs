@@ -68,6 +68,21 @@ pub struct Term {
     pub xi: f64,
 }
 
+/// α_e = atan2(|V|, |U|) ∈ [0, π/2], via the one-argument arctangent of a
+/// ratio ≤ 1.
+fn effective_angle(m: &StripMotion) -> f64 {
+    let (va, ua) = (m.v.abs(), m.u.abs());
+    if va <= ua {
+        if ua > 0.0 {
+            (va / ua).atan()
+        } else {
+            0.0
+        }
+    } else {
+        0.5 * PI - (ua / va).atan()
+    }
+}
+
 fn sgn(x: f64) -> f64 {
     if x > 0.0 {
         1.0
@@ -105,16 +120,7 @@ impl Aero {
     pub fn strip_load(&self, m: &StripMotion) -> StripLoad {
         let c = self.chord;
         let [k_tr, k_rot, k_cc, k_cn, k_ar] = self.k;
-        let (va, ua) = (m.v.abs(), m.u.abs());
-        let alpha_e = if va <= ua {
-            if ua > 0.0 {
-                (va / ua).atan()
-            } else {
-                0.0
-            }
-        } else {
-            0.5 * PI - (ua / va).atan()
-        };
+        let alpha_e = effective_angle(m);
         let trans = -k_tr * m.v * (m.u * m.u + m.v * m.v).sqrt();
         let rot = -k_rot * m.omega * m.omega.abs();
         let uo = m.u * m.omega;
@@ -140,17 +146,7 @@ impl Aero {
     /// The six terms of the table, in the order of [`term`].
     pub fn forces(&self, m: &StripMotion) -> [Term; 6] {
         let (rho, c) = (self.rho, self.chord);
-        // α_e = atan2(|V|, |U|), via the one-argument arctangent of a ratio ≤ 1.
-        let (va, ua) = (m.v.abs(), m.u.abs());
-        let alpha_e = if va <= ua {
-            if ua > 0.0 {
-                (va / ua).atan()
-            } else {
-                0.0
-            }
-        } else {
-            0.5 * PI - (ua / va).atan()
-        };
+        let alpha_e = effective_angle(m);
         let c_rot = self.cn_factor; // C_N(π/2)
         let uo = m.u * m.omega;
         // sin α_e = |V| / √(U² + V²) (saves evaluating the sine).

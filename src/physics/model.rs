@@ -217,6 +217,18 @@ impl Model {
                 q_phi, q_alpha, q_eta[0], q_eta[1], 0.0, q_zeta[0], q_zeta[1],
             ]);
         }
+        self.assemble(d, w, inertial, aero, lift)
+    }
+
+    /// f = inertia + ∂V/∂w − Q_aero, with the parts kept.
+    fn assemble(
+        &self,
+        d: &Driver,
+        w: &DofVec,
+        inertial: DofVec,
+        aero: DofVec,
+        lift: [f64; 4],
+    ) -> Forces {
         let elastic = self.elastic_force(d, w);
         Forces {
             residual: inertial + elastic - aero,
@@ -250,14 +262,7 @@ impl Model {
                 }
             }
         }
-        let elastic = self.elastic_force(d, w);
-        Forces {
-            residual: inertial + elastic - aero,
-            inertial,
-            elastic,
-            aero,
-            lift,
-        }
+        self.assemble(d, w, inertial, aero, lift)
     }
 
     /// Plate mass matrix M(w) = ∬ ρh JᵀJ dA.

@@ -332,17 +332,6 @@ impl MassMoments {
     }
 }
 
-/// Sum a per-station quantity over stations with their weights.
-pub fn integrate<T, F>(stations: &[Station], zero: T, mut f: F) -> T
-where
-    T: std::ops::Add<Output = T> + std::ops::Mul<f64, Output = T>,
-    F: FnMut(&Station) -> T,
-{
-    stations
-        .iter()
-        .fold(zero, |acc, st| acc + f(st) * st.weight)
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
