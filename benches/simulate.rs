@@ -85,10 +85,17 @@ fn floquet(c: &mut Criterion) {
         m.geom.span,
     );
     let mut stats = Default::default();
-    let mono = flapopt::integrate::cycle::run_with_monodromy(&m, &nm, 400, &w, &wd, &mut stats)
-        .expect("cycle")
-        .monodromy
-        .expect("requested");
+    let mono = flapopt::integrate::cycle::run(
+        &m,
+        &nm,
+        400,
+        (&w, &wd),
+        flapopt::integrate::cycle::Options::with_monodromy(),
+        &mut stats,
+    )
+    .expect("cycle")
+    .monodromy
+    .expect("requested");
     let scaled = flapopt::integrate::periodic::Scale::of(&m).monodromy(&mono);
     let mut g = quick(c);
     g.bench_function("floquet_eigen_analysis", |b| {
@@ -96,18 +103,32 @@ fn floquet(c: &mut Criterion) {
     });
     g.bench_function("cycle_with_monodromy", |b| {
         b.iter(|| {
-            flapopt::integrate::cycle::run_with_monodromy(&m, &nm, 400, &w, &wd, &mut stats)
-                .expect("cycle")
-                .end
-                .t
+            flapopt::integrate::cycle::run(
+                &m,
+                &nm,
+                400,
+                (&w, &wd),
+                flapopt::integrate::cycle::Options::with_monodromy(),
+                &mut stats,
+            )
+            .expect("cycle")
+            .end
+            .t
         })
     });
     g.bench_function("cycle_plain", |b| {
         b.iter(|| {
-            flapopt::integrate::cycle::march(&m, &nm, 400, &w, &wd, false, &mut stats)
-                .expect("cycle")
-                .end
-                .t
+            flapopt::integrate::cycle::march(
+                &m,
+                &nm,
+                400,
+                (&w, &wd),
+                flapopt::integrate::cycle::Options::plain(),
+                &mut stats,
+            )
+            .expect("cycle")
+            .end
+            .t
         })
     });
     g.finish();

@@ -362,7 +362,14 @@ fn diagnose(p: &Params, cycles: usize) -> Diagnostic {
         (w[i] / s, wd[i] / (s * rate))
     };
     for c in 1..=cycles {
-        match cycle::run(&model, &nm, steps, &w, &wd, &mut stats) {
+        match cycle::run(
+            &model,
+            &nm,
+            steps,
+            (&w, &wd),
+            cycle::Options::plain(),
+            &mut stats,
+        ) {
             Ok(cy) => {
                 d.mismatch = (0..w.len())
                     .map(|i| {

@@ -158,10 +158,12 @@ pub fn simulate_model_from(
                     warm_start: start.is_some(),
                 };
                 let stability = p
-                    .cycle
                     .monodromy
                     .as_ref()
-                    .map(|m| analyse(&Scale::of(model).monodromy(m)))
+                    .map(|(m, offset)| Stability {
+                        monodromy_offset: *offset,
+                        ..analyse(&Scale::of(model).monodromy(m))
+                    })
                     .unwrap_or_default();
                 let state = PeriodicState {
                     w: p.start.0.into(),

@@ -39,7 +39,15 @@ fn free_vibration_conserves_energy() {
     let mut stats = Stats::default();
     let d = m.driver(0.0);
     let mut s: State = nm
-        .initial(&m, 0.0, &w, &DofVec::zeros(), &mut None, false, &mut stats)
+        .initial(
+            &m,
+            0.0,
+            (&w, &DofVec::zeros()),
+            &DofVec::zeros(),
+            &mut None,
+            false,
+            &mut stats,
+        )
         .unwrap()
         .state;
     let energy = |s: &State| {
@@ -52,7 +60,7 @@ fn free_vibration_conserves_energy() {
     let mut alpha_max: f64 = 0.0;
     for _ in 0..20 * steps_per_period {
         s = nm
-            .step(&m, &s, None, &mut jac, false, &mut stats)
+            .step(&m, &s, &s.wdd, &mut jac, false, &mut stats)
             .unwrap()
             .state;
         worst = worst.max((energy(&s) / e0 - 1.0).abs());

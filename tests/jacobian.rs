@@ -38,7 +38,9 @@ fn tangent_matches_central_differences_of_the_residual() {
     let mut g = Lcg(7);
     for _ in 0..5 {
         let (w, wd, wdd) = g.state();
-        let t = m.tangent(&w, &wd, &wdd);
+        // The 21-direction pass against differences; the fast form (∂f/∂ẅ
+        // from `acceleration_jacobian`) against it below.
+        let t = m.tangent_reference(&w, &wd, &wdd);
         let f = |x: [&DofVec; 3]| m.forces(&d, x[0], x[1], x[2]).residual;
         for (k, exact) in [t.f_w, t.f_wd, t.f_wdd].iter().enumerate() {
             let base = [w, wd, wdd][k];
@@ -69,6 +71,18 @@ fn tangent_matches_central_differences_of_the_residual() {
         }
         let aj = m.acceleration_jacobian(&w, &wd);
         assert!((aj - t.f_wdd).amax() <= 1e-12 * aj.amax());
+        let (c_q, c_v) = (3e-9, 4e-5);
+        let s_fast = m.step_matrix((&w, &wd, &wdd), (c_q, c_v));
+        let s_ref = t.f_wdd + t.f_wd * c_v + t.f_w * c_q;
+        assert!((s_fast - s_ref).amax() <= 1e-12 * s_ref.amax());
+        let fast = m.tangent(&w, &wd, &wdd);
+        for (a, b) in [
+            (fast.f_w, t.f_w),
+            (fast.f_wd, t.f_wd),
+            (fast.f_wdd, t.f_wdd),
+        ] {
+            assert!((a - b).amax() <= 1e-12 * b.amax(), "{:e}", (a - b).amax());
+        }
     }
 }
 

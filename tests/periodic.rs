@@ -147,7 +147,15 @@ fn periodic_solver_does_not_move_the_means() {
     let (mut w, mut wd) = (DofVec::zeros(), DofVec::zeros());
     let mut last = None;
     for _ in 0..40 {
-        let c = cycle::run(&m, &nm, steps, &w, &wd, &mut stats).unwrap_or_else(|e| panic!("{e:?}"));
+        let c = cycle::run(
+            &m,
+            &nm,
+            steps,
+            (&w, &wd),
+            cycle::Options::plain(),
+            &mut stats,
+        )
+        .unwrap_or_else(|e| panic!("{e:?}"));
         (w, wd) = (c.end.w, c.end.wd);
         last = Some(c.series);
     }

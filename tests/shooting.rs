@@ -4,7 +4,7 @@
 //! the cycle map and against the analytic multipliers of the linearised
 //! plate, the benchmark's stability verdict, and warm starts.
 
-use flapopt::integrate::cycle::{self, run_with_monodromy, NX};
+use flapopt::integrate::cycle::{self, NX};
 use flapopt::integrate::newmark::Newmark;
 use flapopt::integrate::periodic::Scale;
 use flapopt::params::{Acceleration, Params, ThoraxModel};
@@ -67,7 +67,8 @@ fn shooting_matches_plain_marching_and_anderson() {
         m.prescribe(&m.driver(0.0), &mut w, &mut wd, &mut DofVec::zeros());
         let mut last = None;
         for _ in 0..40 {
-            let c = cycle::run(&m, &nm, 800, &w, &wd, &mut stats).unwrap();
+            let c =
+                cycle::run(&m, &nm, 800, (&w, &wd), cycle::Options::plain(), &mut stats).unwrap();
             (w, wd) = (c.end.w, c.end.wd);
             last = Some(c.series);
         }
@@ -110,7 +111,15 @@ fn monodromy_matches_finite_differences_of_the_cycle_map() {
     );
     let x0 = sc.pack(&w0, &wd0);
     let mut stats = Stats::default();
-    let c = run_with_monodromy(&m, &nm, steps, &w0, &wd0, &mut stats).unwrap();
+    let c = cycle::run(
+        &m,
+        &nm,
+        steps,
+        (&w0, &wd0),
+        cycle::Options::with_monodromy(),
+        &mut stats,
+    )
+    .unwrap();
     let mono = sc.monodromy(&c.monodromy.unwrap());
     let h = 1e-5;
     let mut fd = DMatrix::<f64>::zeros(NX, NX);
@@ -122,7 +131,15 @@ fn monodromy_matches_finite_differences_of_the_cycle_map() {
             let mut x = x0.clone();
             x[j] += s * h;
             let (w, wd) = sc.unpack(&x);
-            let c = cycle::run(&m, &nm, steps, &w, &wd, &mut stats).unwrap();
+            let c = cycle::run(
+                &m,
+                &nm,
+                steps,
+                (&w, &wd),
+                cycle::Options::plain(),
+                &mut stats,
+            )
+            .unwrap();
             sc.pack(&c.end.w, &c.end.wd)
         };
         let col = (end(1.0) - end(-1.0)) / (2.0 * h);
@@ -148,7 +165,15 @@ fn linear_multipliers_match_the_trapezoidal_and_continuous_values() {
     let nm = newmark(&p, steps);
     let mut stats = Stats::default();
     let z = DofVec::zeros();
-    let c = run_with_monodromy(&m, &nm, steps, &z, &z, &mut stats).unwrap();
+    let c = cycle::run(
+        &m,
+        &nm,
+        steps,
+        (&z, &z),
+        cycle::Options::with_monodromy(),
+        &mut stats,
+    )
+    .unwrap();
     let mu: Vec<Complex<f64>> = c
         .monodromy
         .unwrap()

@@ -33,17 +33,53 @@ pub type Monodromy = nalgebra::SMatrix<f64, NX, NX>;
 pub struct Cycle {
     pub end: State,
     pub series: TimeSeries,
-    /// ∂X(T)/∂X(0), when requested ([`run_with_monodromy`]).
+    /// ∂X(T)/∂X(0), when requested ([`Options::sensitivity`]).
     pub monodromy: Option<Monodromy>,
+}
+
+/// How to march a cycle.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct Options<'a> {
+    /// Propagate the tangents: the monodromy matrix and each step's δẅ.
+    pub sensitivity: bool,
+    /// An earlier cycle of the same model and step count whose ẅ at each
+    /// instant, corrected to first order by the tangents δẅ,
+    /// ẅ_k ≈ ẅ_k,ref + δẅ_k (X(0) − X_ref(0)), is the Newton start of
+    /// each step (the default start is [`Newmark::extrapolate`]). Near a
+    /// periodic orbit this start is off by O(|ΔX|²), so a step converges in
+    /// about one iteration; only the start changes, not the solution.
+    pub reference: Option<&'a Marched>,
+    /// δẅ at each instant (`Marched::dwdd` of the reference or of an
+    /// earlier cycle near it); empty for a zeroth-order start.
+    pub tangents: &'a [Sens],
+}
+
+impl Options<'_> {
+    /// A plain cycle.
+    pub fn plain() -> Options<'static> {
+        Options::default()
+    }
+
+    /// A cycle with its monodromy matrix.
+    pub fn with_monodromy() -> Options<'static> {
+        Options {
+            sensitivity: true,
+            ..Options::default()
+        }
+    }
 }
 
 /// A marched cycle: its states at t = Δt, …, T (the histories are evaluated
 /// from them only for the cycle that is reported, [`Marched::series`]).
 #[derive(Clone, Debug)]
 pub struct Marched {
+    /// The cycle-start state X(0) = (w, ẇ) and its consistent ẅ.
+    pub start: State,
     pub end: State,
     pub states: Vec<State>,
     pub monodromy: Option<Monodromy>,
+    /// δẅ at t = 0, Δt, …, T (empty without sensitivities).
+    pub dwdd: Vec<Sens>,
 }
 
 impl Marched {
@@ -63,6 +99,26 @@ impl Marched {
             monodromy: self.monodromy,
         }
     }
+
+    /// The Newton start at instant k (0 = the cycle start) of a cycle from
+    /// X(0) = `dx` + this cycle's start, when this cycle is its reference.
+    fn guess(&self, k: usize, tangents: &[Sens], dx: &nalgebra::SVector<f64, NX>) -> DofVec {
+        let wdd = if k == 0 {
+            self.start.wdd
+        } else {
+            self.states[k - 1].wdd
+        };
+        match tangents.get(k) {
+            Some(d) => wdd + d * dx,
+            None => wdd,
+        }
+    }
+
+    /// X(0) − this cycle's X(0).
+    fn offset(&self, w0: &DofVec, wd0: &DofVec) -> nalgebra::SVector<f64, NX> {
+        let (dw, dwd) = (w0 - self.start.w, wd0 - self.start.wd);
+        nalgebra::SVector::from_fn(|i, _| if i < NDOF { dw[i] } else { dwd[i - NDOF] })
+    }
 }
 
 /// A failed step within a cycle.
@@ -72,29 +128,18 @@ pub struct CycleError {
     pub error: StepError,
 }
 
-/// Run one cycle of `steps` steps from (w0, ẇ0) at t = 0. The series holds
-/// the states at t = Δt, 2Δt, …, T (one period, each instant once).
+/// Run one cycle of `steps` steps from (w0, ẇ0) at t = 0 and record it. The
+/// series holds the states at t = Δt, 2Δt, …, T (one period, each instant
+/// once).
 pub fn run(
     model: &Model,
     nm: &Newmark,
     steps: usize,
-    w0: &DofVec,
-    wd0: &DofVec,
+    (w0, wd0): (&DofVec, &DofVec),
+    opts: Options,
     stats: &mut Stats,
 ) -> Result<Cycle, CycleError> {
-    Ok(march(model, nm, steps, w0, wd0, false, stats)?.into_cycle(model))
-}
-
-/// [`run`] with the monodromy matrix by tangent propagation.
-pub fn run_with_monodromy(
-    model: &Model,
-    nm: &Newmark,
-    steps: usize,
-    w0: &DofVec,
-    wd0: &DofVec,
-    stats: &mut Stats,
-) -> Result<Cycle, CycleError> {
-    Ok(march(model, nm, steps, w0, wd0, true, stats)?.into_cycle(model))
+    Ok(march(model, nm, steps, (w0, wd0), opts, stats)?.into_cycle(model))
 }
 
 /// The tangent (δw, δẇ, δẅ) of the current state.
@@ -154,14 +199,13 @@ impl Tangents {
     }
 }
 
-/// March one cycle from (w0, ẇ0), with the monodromy if `sensitivity`.
+/// March one cycle from (w0, ẇ0) as `opts` says.
 pub fn march(
     model: &Model,
     nm: &Newmark,
     steps: usize,
-    w0: &DofVec,
-    wd0: &DofVec,
-    sensitivity: bool,
+    (w0, wd0): (&DofVec, &DofVec),
+    opts: Options,
     stats: &mut Stats,
 ) -> Result<Marched, CycleError> {
     let err = |step| move |error| CycleError { step, error };
@@ -169,36 +213,58 @@ pub fn march(
         step,
         error: StepError::NonFinite,
     };
+    let sensitivity = opts.sensitivity;
+    let reference = opts.reference.filter(|r| r.states.len() == steps);
+    let dx = reference.map(|r| r.offset(w0, wd0));
+    let guess = |k: usize| {
+        reference
+            .zip(dx.as_ref())
+            .map(|(r, dx)| r.guess(k, opts.tangents, dx))
+    };
     let mut j0 = None;
     let first = nm
-        .initial(model, 0.0, w0, wd0, &mut j0, sensitivity, stats)
+        .initial(
+            model,
+            0.0,
+            (w0, wd0),
+            &guess(0).unwrap_or_else(DofVec::zeros),
+            &mut j0,
+            sensitivity,
+            stats,
+        )
         .map_err(err(0))?;
     let mut tan = sensitivity.then(|| Tangents::start(model));
+    let mut dwdd = Vec::with_capacity(if sensitivity { steps + 1 } else { 0 });
     if let Some(tg) = tan.as_mut() {
         let (w, wd) = (tg.w, tg.wd);
         tg.advance(model, &first, &j0, (w, wd), (0.0, 0.0))
             .ok_or(singular(0))?;
+        dwdd.push(tg.wdd);
     }
     let mut s = first.state;
     let mut states = Vec::with_capacity(steps);
     let mut jac = None;
     let mut prev = None;
     for k in 1..=steps {
+        let g = guess(k).unwrap_or_else(|| Newmark::extrapolate(&s, prev.as_ref()));
         let st = nm
-            .step(model, &s, prev.as_ref(), &mut jac, sensitivity, stats)
+            .step(model, &s, &g, &mut jac, sensitivity, stats)
             .map_err(err(k))?;
         if let Some(tg) = tan.as_mut() {
             let explicit = nm.predict(&tg.w, &tg.wd, &tg.wdd);
             tg.advance(model, &st, &jac, explicit, nm.coefficients())
                 .ok_or(singular(k))?;
+            dwdd.push(tg.wdd);
         }
         prev = Some(s.wdd);
         states.push(st.state);
         s = st.state;
     }
     Ok(Marched {
+        start: first.state,
         end: s,
         states,
         monodromy: tan.map(|t| t.monodromy()),
+        dwdd,
     })
 }

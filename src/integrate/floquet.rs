@@ -32,6 +32,10 @@ pub struct Stability {
     pub in_plane_rule: &'static str,
     /// All multipliers as (re, im), by decreasing modulus.
     pub multipliers: Vec<[f64; 2]>,
+    /// How far (scaled ∞-norm) from the periodic state the cycle whose
+    /// monodromy gave these multipliers began (0: the orbit's own cycle;
+    /// at most `integrate::periodic::FLOQUET_OFFSET`).
+    pub monodromy_offset: f64,
 }
 
 impl Default for Stability {
@@ -43,6 +47,7 @@ impl Default for Stability {
             in_plane_share: f64::NAN,
             in_plane_rule: RULE,
             multipliers: Vec::new(),
+            monodromy_offset: f64::NAN,
         }
     }
 }
@@ -122,6 +127,7 @@ pub fn analyse(m: &DMatrix<f64>) -> Stability {
         in_plane_share: shares[first],
         in_plane_rule: RULE,
         multipliers: mu.iter().map(|c| [c.re, c.im]).collect(),
+        monodromy_offset: 0.0,
     }
 }
 

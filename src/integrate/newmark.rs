@@ -7,14 +7,17 @@
 //!
 //! S = ∂f/∂ẅ + γΔt ∂f/∂ẇ + βΔt² ∂f/∂w
 //!
-//! from [`Model::tangent`] (dual numbers through the residual; no finite
+//! from [`Model::tangent`] or, where no sensitivities are wanted,
+//! [`Model::step_matrix`] (dual numbers through the residual; no finite
 //! differences). S is LU-factorised and reused over steps while Newton
 //! contracts quickly (modified Newton): it is rebuilt at the current iterate
 //! when the correction grows, at the next iterate when it contracts by less
 //! than [`REFRESH_RATIO`]. With sensitivities requested ([`Newmark::step`]'s
 //! `tangent`), S is rebuilt at every converged step, where the tangent
 //! propagation needs it anyway, and the next step's Newton starts with it.
-//! The Newton start is a damped extrapolation of ẅ ([`PREDICTOR_SLOPE`]).
+//! The Newton start is the caller's: a damped extrapolation of ẅ
+//! ([`PREDICTOR_SLOPE`]) or an earlier cycle's ẅ at the same instant
+//! ([`super::cycle`]).
 
 use crate::physics::model::{Driver, Forces, Model, Tangent};
 use crate::physics::{dof, DofMat, DofVec, NDOF};
@@ -124,17 +127,24 @@ impl Newmark {
             .fold(0.0, |m: f64, v| if v > m || v.is_nan() { v } else { m })
     }
 
-    /// The exact step matrix S = ∂f/∂ẅ + c_v ∂f/∂ẇ + c_q ∂f/∂w at (w, ẇ, ẅ)
-    /// and its partial derivatives (rigid thorax: φ_w row and column pinned).
+    /// The exact step matrix S = ∂f/∂ẅ + c_v ∂f/∂ẇ + c_q ∂f/∂w at (w, ẇ, ẅ),
+    /// with the partial derivatives when `tangent` (rigid thorax: φ_w row
+    /// and column pinned). Without them S comes from the cheaper
+    /// [`Model::step_matrix`].
     fn jacobian(
         &self,
         model: &Model,
         (w, wd, wdd): (&DofVec, &DofVec, &DofVec),
         (c_q, c_v): (f64, f64),
+        tangent: bool,
         stats: &mut Stats,
-    ) -> (Jacobian, Tangent) {
-        let t = model.tangent(w, wd, wdd);
-        let mut s = t.f_wdd + t.f_wd * c_v + t.f_w * c_q;
+    ) -> (Jacobian, Option<Tangent>) {
+        let (mut s, t) = if tangent {
+            let t = model.tangent(w, wd, wdd);
+            (t.f_wdd + t.f_wd * c_v + t.f_w * c_q, Some(t))
+        } else {
+            (model.step_matrix((w, wd, wdd), (c_q, c_v)), None)
+        };
         stats.jacobians += 1;
         stats.factorizations += 1;
         if model.is_rigid() {
@@ -189,7 +199,7 @@ impl Newmark {
                 Some(j) => j,
                 None => {
                     (fresh, same) = (true, false);
-                    self.jacobian(model, here, c, stats).0
+                    self.jacobian(model, here, c, false, stats).0
                 }
             };
             let mut delta = j.solve(&(-r)).ok_or(StepError::NonFinite)?;
@@ -200,7 +210,7 @@ impl Newmark {
             // step is taken: a diverging step would move the iterate far
             // away, where the rebuilt matrix would then be formed.
             if !fresh && (corr > prev || !corr.is_finite()) {
-                j = self.jacobian(model, here, c, stats).0;
+                j = self.jacobian(model, here, c, false, stats).0;
                 delta = j.solve(&(-r)).ok_or(StepError::NonFinite)?;
                 corr = self.scaled_norm(&delta);
                 (fresh, same) = (true, false);
@@ -224,9 +234,9 @@ impl Newmark {
                 // ([`super::record::TimeSeries::push`]).
                 let (w, wd, wdd) = at(&(a + delta));
                 let tangent = if sensitivity {
-                    let (j, t) = self.jacobian(model, (&w, &wd, &wdd), c, stats);
+                    let (j, t) = self.jacobian(model, (&w, &wd, &wdd), c, true, stats);
                     *jac = Some(j);
-                    Some(t)
+                    t
                 } else {
                     *jac = Some(j);
                     None
@@ -261,8 +271,8 @@ impl Newmark {
         &self,
         model: &Model,
         t: f64,
-        w: &DofVec,
-        wd: &DofVec,
+        (w, wd): (&DofVec, &DofVec),
+        guess: &DofVec,
         jac: &mut Option<Jacobian>,
         sensitivity: bool,
         stats: &mut Stats,
@@ -272,7 +282,7 @@ impl Newmark {
             t,
             (w, wd),
             (0.0, 0.0),
-            &DofVec::zeros(),
+            guess,
             jac,
             sensitivity,
             stats,
@@ -306,29 +316,32 @@ impl Newmark {
         )
     }
 
-    /// One step from `s`.
-    ///
-    /// The Newton start is ẅ₊ ≈ ẅ + [`PREDICTOR_SLOPE`] (ẅ − ẅ₋) from the
-    /// previous step's `prev_wdd` when given (else ẅ of `s`); the reused
-    /// step matrix is `jac`. With `sensitivity` the step's [`Tangent`] at the
-    /// new state is returned and `jac` holds S there.
+    /// The default Newton start ẅ₊ ≈ ẅ + [`PREDICTOR_SLOPE`] (ẅ − ẅ₋) from
+    /// the previous step's `prev_wdd` when given (else ẅ of `s`).
+    pub fn extrapolate(s: &State, prev_wdd: Option<&DofVec>) -> DofVec {
+        prev_wdd.map_or(s.wdd, |p| s.wdd + (s.wdd - p) * PREDICTOR_SLOPE)
+    }
+
+    /// One step from `s`, Newton starting from `guess` (e.g.
+    /// [`Newmark::extrapolate`]); the reused step matrix is `jac`. With
+    /// `sensitivity` the step's [`Tangent`] at the new state is returned and
+    /// `jac` holds S there.
     pub fn step(
         &self,
         model: &Model,
         s: &State,
-        prev_wdd: Option<&DofVec>,
+        guess: &DofVec,
         jac: &mut Option<Jacobian>,
         sensitivity: bool,
         stats: &mut Stats,
     ) -> Result<Step, StepError> {
         let (wp, vp) = self.predict(&s.w, &s.wd, &s.wdd);
-        let guess = prev_wdd.map_or(s.wdd, |p| s.wdd + (s.wdd - p) * PREDICTOR_SLOPE);
         let st = self.solve(
             model,
             s.t + self.dt,
             (&wp, &vp),
             self.coefficients(),
-            &guess,
+            guess,
             jac,
             sensitivity,
             stats,

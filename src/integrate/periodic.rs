@@ -30,7 +30,7 @@
 use nalgebra::{DMatrix, DVector};
 
 use super::anderson::Anderson;
-use super::cycle::{march, CycleError, Marched, Monodromy, NX};
+use super::cycle::{march, CycleError, Marched, Monodromy, Options, Sens, NX};
 use super::newmark::Newmark;
 use super::record::Stats;
 use crate::params::Acceleration;
@@ -57,6 +57,14 @@ pub const CHORD_RATIO: f64 = 0.1;
 const TRUST_RADIUS: f64 = 0.5;
 /// Relative singular-value cutoff of the Newton solve.
 pub const SINGULAR_CUTOFF: f64 = 1e-9;
+/// The Floquet multipliers may come from a monodromy built on a cycle that
+/// began this close (scaled ∞-norm) to the periodic state (the multipliers
+/// move by O(distance)); farther, the orbit's own cycle is run with it.
+pub const FLOQUET_OFFSET: f64 = 1e-4;
+/// Step tolerance of a steering cycle per unit of the current mismatch.
+const INEXACT_FACTOR: f64 = 1e-3;
+/// The loosest step tolerance of a steering cycle (relative).
+const INEXACT_MAX: f64 = 1e-3;
 /// Failed (rejected or non-contracting) Newton cycles before falling back to Anderson.
 const NEWTON_FAILURES: usize = 6;
 
@@ -79,8 +87,12 @@ pub enum PeriodicError {
 /// The converged cycle (started from the periodic state) and the counters.
 #[derive(Clone, Debug)]
 pub struct Periodic {
-    /// The final cycle, from `start`; its monodromy is that of the orbit.
+    /// The final cycle, from `start`.
     pub cycle: Marched,
+    /// The orbit's monodromy matrix and how far (scaled ∞-norm) from
+    /// `start` the cycle it was built on began: 0 when it is the final
+    /// cycle's, at most [`FLOQUET_OFFSET`] otherwise.
+    pub monodromy: Option<(Monodromy, f64)>,
     /// The periodic cycle-start state X = (w, ẇ) (unscaled).
     pub start: (DofVec, DofVec),
     /// The solver that produced the final state (`anderson` when shooting
@@ -151,6 +163,26 @@ struct Search<'a> {
     set: &'a PeriodicSettings,
     scale: Scale,
     stats: Stats,
+    /// The last shooting cycle and the tangents δẅ of the last one marched
+    /// with them: the Newton start of each step of the next shooting cycle
+    /// ([`Options::reference`]).
+    reference: Option<Marched>,
+    tangents: Vec<Sens>,
+    /// The last exact monodromy and the scaled start it was built from.
+    exact: Option<(Monodromy, DVector<f64>)>,
+    /// Whether the shooting (not the predictor or the fallback) is running.
+    shooting: bool,
+}
+
+/// How accurately a cycle's steps are solved.
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum Accuracy {
+    /// Newton to the full step tolerance ([`Newmark::new`]).
+    Full,
+    /// A cycle whose end only steers the search (an inexact-Newton cycle):
+    /// the step tolerance is [`INEXACT_FACTOR`] × this mismatch, within
+    /// [full, [`INEXACT_MAX`]] (relative to the acceleration scale).
+    Steer(f64),
 }
 
 /// One evaluated cycle: start x, end g = Φ(x), mismatch ‖g − x‖∞.
@@ -159,6 +191,8 @@ struct Eval {
     g: DVector<f64>,
     residual: f64,
     cycle: Marched,
+    /// Whether its steps were solved to the full tolerance.
+    full: bool,
 }
 
 impl Search<'_> {
@@ -166,22 +200,51 @@ impl Search<'_> {
         self.stats.cycles < self.set.max_cycles
     }
 
-    /// Run one cycle from scaled x.
+    /// Run one cycle from scaled x at full accuracy.
     fn eval(&mut self, x: &DVector<f64>, sensitivity: bool) -> Result<Eval, PeriodicError> {
+        self.eval_at(x, sensitivity, Accuracy::Full)
+    }
+
+    /// Run one cycle from scaled x; the shooting's cycles start their steps
+    /// from the last cycle with tangents ([`Search::reference`]).
+    fn eval_at(
+        &mut self,
+        x: &DVector<f64>,
+        sensitivity: bool,
+        accuracy: Accuracy,
+    ) -> Result<Eval, PeriodicError> {
         let (w0, wd0) = self.scale.unpack(x);
         // The rigid thorax's φ_w is prescribed: a state's φ_w entries are
         // those of the driver, whatever x says.
         let cycle = self.stats.cycles + 1;
+        let mut nm = self.nm;
+        if let Accuracy::Steer(mismatch) = accuracy {
+            let rel = (INEXACT_FACTOR * mismatch).min(INEXACT_MAX);
+            nm.tol = nm.tol.max(rel * nm.accel_scale);
+        }
+        let opts = Options {
+            sensitivity,
+            reference: self.reference.as_ref(),
+            tangents: &self.tangents,
+        };
         let c = march(
             self.model,
-            &self.nm,
+            &nm,
             self.set.steps_per_cycle,
-            &w0,
-            &wd0,
-            sensitivity,
+            (&w0, &wd0),
+            opts,
             &mut self.stats,
         )
         .map_err(|error| PeriodicError::Step { cycle, error })?;
+        if let Some(m) = c.monodromy {
+            self.exact = Some((m, self.scale.pack(&w0, &wd0)));
+        }
+        if self.shooting {
+            self.reference = Some(c.clone());
+            if sensitivity {
+                self.tangents.clone_from(&c.dwdd);
+            }
+        }
         self.stats.cycles = cycle;
         let x = self.scale.pack(&w0, &wd0);
         let g = self.scale.pack(&c.end.w, &c.end.wd);
@@ -192,43 +255,61 @@ impl Search<'_> {
             g,
             residual,
             cycle: c,
+            full: accuracy == Accuracy::Full,
         })
     }
 
-    fn done(&self, e: Eval, solver: Acceleration) -> Periodic {
+    fn done(&mut self, e: Eval, solver: Acceleration) -> Periodic {
         let start = self.scale.unpack(&e.x);
+        let monodromy = self
+            .exact
+            .take()
+            .map(|(m, x)| (m, (&x - &e.x).amax()))
+            .filter(|(_, d)| *d <= FLOQUET_OFFSET);
         Periodic {
             cycle: e.cycle,
+            monodromy,
             start,
             solver,
             stats: self.stats.clone(),
         }
     }
 
+    /// Whether the last exact monodromy was built within [`FLOQUET_OFFSET`]
+    /// of scaled x.
+    fn exact_near(&self, x: &DVector<f64>) -> bool {
+        self.exact
+            .as_ref()
+            .is_some_and(|(_, at)| (at - x).amax() <= FLOQUET_OFFSET)
+    }
+
     /// Newton shooting from x; `Ok(Err(x))` hands the best state reached to
     /// the fallback.
     fn shoot(&mut self, x0: DVector<f64>) -> Result<Result<Periodic, DVector<f64>>, PeriodicError> {
-        let mut best = self.eval(&x0, true)?;
         let eye = DMatrix::<f64>::identity(NX, NX);
+        let scale = self.scale;
+        let factor = |m: &Monodromy| (scale.monodromy(m) - &eye).svd(true, true);
+        // Whether the monodromy in use is that of `best`.
+        let mut current = true;
         let mut svd = None;
+        let mut best = self.eval_at(&x0, true, Accuracy::Steer(f64::INFINITY))?;
         let mut radius = TRUST_RADIUS;
         let mut failures = 0;
         // Contraction of the last accepted step, and whether the next cycle
         // carries its monodromy.
         let mut ratio = CHORD_RATIO;
-        // Whether the monodromy in use is that of `best`.
-        let mut current = true;
         loop {
-            if let Some(m) = best.cycle.monodromy.take() {
-                svd = Some((self.scale.monodromy(&m) - &eye).svd(true, true));
-                best.cycle.monodromy = Some(m);
+            if let Some(m) = best.cycle.monodromy.as_ref() {
+                svd = Some(factor(m));
             }
             if best.residual <= self.set.tol {
-                if best.cycle.monodromy.is_none() {
-                    // Converged on a chord cycle: the orbit's stability is
-                    // wanted, so run it once more with its monodromy.
+                let floquet = best.cycle.monodromy.is_some() || self.exact_near(&best.x);
+                if !floquet || !best.full {
+                    // Converged on a steering cycle, or far from the last
+                    // monodromy: the orbit at full accuracy and its
+                    // stability are wanted, so run it once more.
                     let x = best.x.clone();
-                    best = self.eval(&x, true)?;
+                    best = self.eval_at(&x, !floquet, Accuracy::Full)?;
                 }
                 return Ok(Ok(self.done(best, Acceleration::Shooting)));
             }
@@ -254,10 +335,19 @@ impl Search<'_> {
             if step > radius {
                 dx *= radius / step;
             }
-            // Rebuild M when the chord iteration contracts slowly, and run
-            // the cycle expected to converge with its monodromy.
-            let sensitivity = ratio > CHORD_RATIO || ratio * best.residual <= self.set.tol;
-            let trial = match self.eval(&(&best.x + dx), sensitivity) {
+            // Rebuild M when the chord iteration contracts slowly; the cycle
+            // expected to converge is run at full accuracy, and with its
+            // monodromy unless the last one was built within FLOQUET_OFFSET.
+            let expected = ratio * best.residual;
+            let last = expected <= self.set.tol;
+            let x = &best.x + dx;
+            let sensitivity = ratio > CHORD_RATIO || (last && !self.exact_near(&x));
+            let accuracy = if last {
+                Accuracy::Full
+            } else {
+                Accuracy::Steer(expected)
+            };
+            let trial = match self.eval_at(&x, sensitivity, accuracy) {
                 Ok(t) => t,
                 // A step into a state the integrator cannot march from:
                 // shrink the trust region and try again from the best state.
@@ -282,7 +372,7 @@ impl Search<'_> {
                 // Rejected with a monodromy from an earlier state: rebuild it
                 // at the best state (the same cycle once more) and retry.
                 let x = best.x.clone();
-                best = self.eval(&x, true)?;
+                best = self.eval_at(&x, true, Accuracy::Steer(best.residual))?;
                 current = true;
                 ratio = CHORD_RATIO;
             } else {
@@ -401,6 +491,10 @@ pub fn steady_state_from(
         set,
         scale,
         stats: Stats::default(),
+        reference: None,
+        tangents: Vec::new(),
+        exact: None,
+        shooting: false,
     };
     let (w, wd) = start.copied().unwrap_or_else(|| rest(model));
     let x = scale.pack(&w, &wd);
@@ -412,9 +506,12 @@ pub fn steady_state_from(
             let predictor = if start.is_some() { 0 } else { PREDICTOR_CYCLES };
             // Leave the shooting at least one cycle of `max_cycles`.
             for _ in 0..predictor.min(set.max_cycles.saturating_sub(1)) {
-                x = search.eval(&x, false)?.g;
+                x = search.eval_at(&x, false, Accuracy::Steer(f64::INFINITY))?.g;
             }
-            match search.shoot(x)? {
+            search.shooting = true;
+            let shot = search.shoot(x)?;
+            search.shooting = false;
+            match shot {
                 Ok(p) => Ok(p),
                 Err(best) => search.mix(best, true),
             }

@@ -239,6 +239,7 @@ pub(crate) mod tests {
                 in_plane_share: 0.84,
                 in_plane_rule: "test",
                 multipliers: vec![[0.99999, 0.0], [0.0, 0.63]],
+                monodromy_offset: 0.0,
             },
             periodic_state: PeriodicState::default(),
             cycles: 12,

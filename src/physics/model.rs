@@ -251,15 +251,61 @@ impl Model {
     }
 
     /// The exact partial derivatives of the residual f(w, ẇ, ẅ) at one
-    /// instant: inertia and aerodynamics by dual numbers ([`Jet`] with 21
-    /// directions through [`Model::dynamics`]), the elastic part ∂²V/∂w² by
-    /// [`Model::stiffness`] (dual-number Hessian of the strain energy).
+    /// instant: ∂f/∂w and ∂f/∂ẇ of inertia and aerodynamics by dual numbers
+    /// ([`Jet`] with 14 directions through [`Model::dynamics`]), ∂f/∂ẅ by
+    /// [`Model::acceleration_jacobian`] (f is affine in ẅ), and the elastic
+    /// part ∂²V/∂w² by [`Model::stiffness`]. [`Model::tangent_reference`]
+    /// differentiates all three in one 21-direction pass; tests hold the two
+    /// together.
     pub fn tangent(&self, w: &DofVec, wd: &DofVec, wdd: &DofVec) -> Tangent {
-        type J = Jet<{ 3 * NDOF }>;
-        let seed = |v: &DofVec, k: usize| -> [J; NDOF] {
-            std::array::from_fn(|i| J::seed(v[i], k * NDOF + i))
+        type J = Jet<{ 2 * NDOF }>;
+        let (inertial, aero, _) = self.dynamics::<J>(
+            &seed(w, 0),
+            &seed(wd, 1),
+            &std::array::from_fn(|i| J::from(wdd[i])),
+        );
+        let part = |k: usize| {
+            DofMat::from_fn(|i, j| inertial[i].d[k * NDOF + j] - aero[i].d[k * NDOF + j])
         };
-        let (inertial, aero, _) = self.dynamics(&seed(w, 0), &seed(wd, 1), &seed(wdd, 2));
+        Tangent {
+            f_w: part(0) + self.stiffness(w),
+            f_wd: part(1),
+            f_wdd: self.acceleration_jacobian(w, wd),
+        }
+    }
+
+    /// The Newmark step matrix S = ∂f/∂ẅ + c_v ∂f/∂ẇ + c_q ∂f/∂w alone, as
+    /// the derivative of f(w + c_q a, ẇ + c_v a, ẅ + a) in a: one pass of
+    /// [`Jet`] with 7 directions through [`Model::dynamics`] plus c_q ∂²V/∂w²
+    /// (half the directions of [`Model::tangent`], for the Newton matrix of
+    /// a step that needs no sensitivities).
+    pub fn step_matrix(
+        &self,
+        (w, wd, wdd): (&DofVec, &DofVec, &DofVec),
+        (c_q, c_v): (f64, f64),
+    ) -> DofMat {
+        type J = Jet<NDOF>;
+        let along = |v: &DofVec, c: f64| -> [J; NDOF] {
+            std::array::from_fn(|i| {
+                let mut d = [0.0; NDOF];
+                d[i] = c;
+                Jet { v: v[i], d }
+            })
+        };
+        let (inertial, aero, _) =
+            self.dynamics::<J>(&along(w, c_q), &along(wd, c_v), &along(wdd, 1.0));
+        DofMat::from_fn(|i, j| inertial[i].d[j] - aero[i].d[j]) + self.stiffness(w) * c_q
+    }
+
+    /// [`Model::tangent`] with every part from one dual-number pass ([`Jet`]
+    /// with 21 directions through [`Model::dynamics`]): the reference the
+    /// faster form is tested against.
+    pub fn tangent_reference(&self, w: &DofVec, wd: &DofVec, wdd: &DofVec) -> Tangent {
+        let (inertial, aero, _) = self.dynamics::<Jet<{ 3 * NDOF }>>(
+            &seed(w, 0),
+            &seed(wd, 1),
+            &seed(wdd, 2),
+        );
         let part = |k: usize| {
             DofMat::from_fn(|i, j| inertial[i].d[k * NDOF + j] - aero[i].d[k * NDOF + j])
         };
@@ -394,6 +440,11 @@ impl Model {
         }
         (kinetic, potential)
     }
+}
+
+/// Jets of the seven entries of `v`, seeded in directions k·NDOF + i.
+fn seed<const N: usize>(v: &DofVec, k: usize) -> [Jet<N>; NDOF] {
+    std::array::from_fn(|i| Jet::seed(v[i], k * NDOF + i))
 }
 
 /// Which lift part each aerodynamic term adds to.

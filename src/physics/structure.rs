@@ -16,6 +16,7 @@ use nalgebra::SVector;
 use num_dual::{gradient, hessian, DualNum};
 
 use super::geometry::Station;
+use super::jet::{Jet, Real};
 use super::kinematics::Kin;
 use super::{DofMat, DofVec};
 
@@ -142,15 +143,16 @@ impl Plate {
     /// then the adjoints (x̄ = ∂L/∂x) of every intermediate in reverse order,
     /// down to the angles (η̄ = s̄_η cos η − c̄_η sin η, likewise ζ) and
     /// through the shape functions to e.
-    fn line_gradient(&self, st: &Station, e: &[f64; ELASTIC]) -> [f64; ELASTIC] {
+    fn line_gradient<S: Real>(&self, st: &Station, e: &[S; ELASTIC]) -> [S; ELASTIC] {
         let sh = &st.shape;
         let x0 = st.x0;
+        let zero = S::from(0.0);
         let comb = |i: usize, n: &[f64; 2]| e[i] * n[0] + e[i + 1] * n[1];
         let (eta, deta, ddeta) = (comb(0, &sh.n), comb(0, &sh.dn), comb(0, &sh.ddn));
         let (zeta, dzeta, ddzeta) = (comb(3, &sh.n), comb(3, &sh.dn), comb(3, &sh.ddn));
         let s = e[2] / self.span + 1.0;
-        let (se, ce) = super::sin_cos(eta);
-        let (sz, cz) = super::sin_cos(zeta);
+        let (se, ce) = eta.sin_cos();
+        let (sz, cz) = zeta.sin_cos();
         // Forward sweep (as in line_energy).
         let ux0 = s * cz - s * sz * dzeta * x0 - 1.0;
         let ux1 = -(cz * se * dzeta + sz * ce * deta);
@@ -160,7 +162,7 @@ impl Plate {
         let wx0 = s * sz + s * cz * dzeta * x0;
         let wx1 = -(sz * se * dzeta) + cz * ce * deta;
         let wy = cz * se;
-        let wxx0 = s * cz * dzeta * 2.0 + s * x0 * (cz * ddzeta - sz * dzeta * dzeta);
+        let wxx0 = s * cz * dzeta * 2.0 + s * (cz * ddzeta - sz * dzeta * dzeta) * x0;
         let wxx1 = -(cz * se * dzeta * dzeta)
             - sz * ce * deta * dzeta * 2.0
             - sz * se * ddzeta
@@ -170,9 +172,9 @@ impl Plate {
         let q = self.youngs / (1.0 - nu * nu);
         let ey = vy + wy * wy * 0.5;
         // Adjoints of the chordwise sum.
-        let (mut b_ux0, mut b_ux1, mut b_uy, mut b_vx1) = (0.0, 0.0, 0.0, 0.0);
-        let (mut b_wx0, mut b_wx1, mut b_wy, mut b_ey) = (0.0, 0.0, 0.0, 0.0);
-        let (mut b_wxx0, mut b_wxx1) = (0.0, 0.0);
+        let (mut b_ux0, mut b_ux1, mut b_uy, mut b_vx1) = (zero, zero, zero, zero);
+        let (mut b_wx0, mut b_wx1, mut b_wy, mut b_ey) = (zero, zero, zero, zero);
+        let (mut b_wxx0, mut b_wxx1) = (zero, zero);
         for (t, wgt) in GL3 {
             let y0 = 0.5 * c * (t - 1.0);
             let scale = 0.5 * q * 0.5 * c * wgt;
@@ -182,11 +184,11 @@ impl Plate {
             let g = uy + vx1 * y0 + wxv * wy;
             let kx = wxx0 + wxx1 * y0;
             let kxy = wx1 * 2.0;
-            let b_ex = hm * (2.0 * ex + 2.0 * nu * ey);
-            b_ey += hm * (2.0 * nu * ex + 2.0 * ey);
-            let b_g = hm * (1.0 - nu) * g;
-            let b_kx = hb * 2.0 * kx;
-            let b_kxy = hb * (1.0 - nu) * kxy;
+            let b_ex = (ex * 2.0 + ey * (2.0 * nu)) * hm;
+            b_ey += (ex * (2.0 * nu) + ey * 2.0) * hm;
+            let b_g = g * (hm * (1.0 - nu));
+            let b_kx = kx * (hb * 2.0);
+            let b_kxy = kxy * (hb * (1.0 - nu));
             b_ux0 += b_ex;
             b_ux1 += b_ex * y0;
             let b_wxv = b_ex * wxv + b_g * wy;
@@ -195,14 +197,14 @@ impl Plate {
             b_wy += b_g * wxv;
             b_wxx0 += b_kx;
             b_wxx1 += b_kx * y0;
-            b_wx1 += 2.0 * b_kxy + b_wxv * y0;
+            b_wx1 += b_kxy * 2.0 + b_wxv * y0;
             b_wx0 += b_wxv;
         }
         let b_vy = b_ey;
         b_wy += b_ey * wy;
         // Down to s, sin/cos of the angles and the shape derivatives.
-        let (mut b_s, mut b_se, mut b_ce, mut b_sz, mut b_cz) = (0.0, 0.0, 0.0, 0.0, 0.0);
-        let (mut b_deta, mut b_dzeta, mut b_ddeta, mut b_ddzeta) = (0.0, 0.0, 0.0, 0.0);
+        let (mut b_s, mut b_se, mut b_ce, mut b_sz, mut b_cz) = (zero, zero, zero, zero, zero);
+        let (mut b_deta, mut b_dzeta, mut b_ddeta, mut b_ddzeta) = (zero, zero, zero, zero);
         // ux0 = s cz − s sz ζ' x0 − 1
         b_s += b_ux0 * (cz - sz * dzeta * x0);
         b_cz += b_ux0 * s;
@@ -239,24 +241,23 @@ impl Plate {
         b_cz += b_wy * se;
         b_se += b_wy * cz;
         // wxx0 = 2 s cz ζ' + s x0 (cz ζ'' − sz ζ'²)
-        b_s += b_wxx0 * (2.0 * cz * dzeta + x0 * (cz * ddzeta - sz * dzeta * dzeta));
-        b_cz += b_wxx0 * s * (2.0 * dzeta + x0 * ddzeta);
-        b_sz -= b_wxx0 * s * x0 * dzeta * dzeta;
-        b_dzeta += b_wxx0 * s * (2.0 * cz - 2.0 * x0 * sz * dzeta);
-        b_ddzeta += b_wxx0 * s * x0 * cz;
+        b_s += b_wxx0 * (cz * dzeta * 2.0 + (cz * ddzeta - sz * dzeta * dzeta) * x0);
+        b_cz += b_wxx0 * s * (dzeta * 2.0 + ddzeta * x0);
+        b_sz -= b_wxx0 * s * dzeta * dzeta * x0;
+        b_dzeta += b_wxx0 * s * (cz * 2.0 - sz * dzeta * (2.0 * x0));
+        b_ddzeta += b_wxx0 * s * cz * x0;
         // wxx1 = −cz se ζ'² − 2 sz ce η' ζ' − sz se ζ'' − cz se η'² + cz ce η''
         b_cz += b_wxx1 * (ce * ddeta - se * (dzeta * dzeta + deta * deta));
         b_se -= b_wxx1 * (cz * (dzeta * dzeta + deta * deta) + sz * ddzeta);
-        b_sz -= b_wxx1 * (2.0 * ce * deta * dzeta + se * ddzeta);
-        b_ce += b_wxx1 * (cz * ddeta - 2.0 * sz * deta * dzeta);
-        b_dzeta -= b_wxx1 * 2.0 * (cz * se * dzeta + sz * ce * deta);
-        b_deta -= b_wxx1 * 2.0 * (sz * ce * dzeta + cz * se * deta);
+        b_sz -= b_wxx1 * (ce * deta * dzeta * 2.0 + se * ddzeta);
+        b_ce += b_wxx1 * (cz * ddeta - sz * deta * dzeta * 2.0);
+        b_dzeta -= b_wxx1 * (cz * se * dzeta + sz * ce * deta) * 2.0;
+        b_deta -= b_wxx1 * (sz * ce * dzeta + cz * se * deta) * 2.0;
         b_ddzeta -= b_wxx1 * sz * se;
         b_ddeta += b_wxx1 * cz * ce;
         let b_eta = b_se * ce - b_ce * se;
         let b_zeta = b_sz * cz - b_cz * sz;
-        let back =
-            |k: usize, b: f64, bd: f64, bdd: f64| b * sh.n[k] + bd * sh.dn[k] + bdd * sh.ddn[k];
+        let back = |k: usize, b: S, bd: S, bdd: S| b * sh.n[k] + bd * sh.dn[k] + bdd * sh.ddn[k];
         [
             back(0, b_eta, b_deta, b_ddeta),
             back(1, b_eta, b_deta, b_ddeta),
@@ -266,8 +267,27 @@ impl Plate {
         ]
     }
 
-    /// ∂²U/∂w² (tangent stiffness).
+    /// ∂²U/∂w² (tangent stiffness): forward-mode dual numbers ([`Jet`], five
+    /// directions) through the hand-written gradient `line_gradient`;
+    /// `tests` check it against [`Plate::hessian_dual`], the second-order
+    /// dual numbers of the generic energy.
     pub fn hessian(&self, stations: &[Station], w: &DofVec) -> DofMat {
+        let e: [Jet<ELASTIC>; ELASTIC] =
+            std::array::from_fn(|i| Jet::seed(w[FIRST_ELASTIC + i], i));
+        let mut out = DofMat::zeros();
+        for st in stations {
+            let g = self.line_gradient(st, &e);
+            for i in 0..ELASTIC {
+                for j in 0..ELASTIC {
+                    out[(FIRST_ELASTIC + i, FIRST_ELASTIC + j)] += g[i].d[j] * st.weight;
+                }
+            }
+        }
+        out
+    }
+
+    /// ∂²U/∂w² by second-order dual numbers on the generic [`Plate::energy`].
+    pub fn hessian_dual(&self, stations: &[Station], w: &DofVec) -> DofMat {
         let e = SVector::<f64, ELASTIC>::from_fn(|i, _| w[FIRST_ELASTIC + i]);
         let (_, _, h) = hessian(
             |x: SVector<_, ELASTIC>| {
@@ -337,8 +357,9 @@ mod tests {
     use super::*;
     use crate::physics::geometry::gauss;
 
-    /// The hand-written reverse-mode gradient equals the dual-number
-    /// gradient of the generic energy, in the small-angle and the large-angle
+    /// The hand-written reverse-mode gradient (and its forward-mode
+    /// derivative, the Hessian) equals the dual-number gradient (Hessian) of
+    /// the generic energy, in the small-angle and the large-angle
     /// (library sine) regime, with and without stretch.
     #[test]
     fn hand_gradient_matches_dual_gradient() {
@@ -357,6 +378,8 @@ mod tests {
         ] {
             let w = DofVec::from(w);
             let (a, b) = (plate.gradient(&st, &w), plate.gradient_dual(&st, &w));
+            assert!((a - b).amax() <= 1e-12 * b.amax(), "{a} vs {b}");
+            let (a, b) = (plate.hessian(&st, &w), plate.hessian_dual(&st, &w));
             assert!((a - b).amax() <= 1e-12 * b.amax(), "{a} vs {b}");
         }
     }
