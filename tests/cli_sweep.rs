@@ -50,7 +50,7 @@ fn simulate_json(sets: &[&str]) -> serde_json::Value {
 }
 
 /// The quantity columns and where `simulate --format json` has them.
-const QUANTITY_KEYS: [(&str, &str); 10] = [
+const QUANTITY_KEYS: [(&str, &str); 11] = [
     ("mean_lift_n", "/mean_lift_n"),
     ("mean_power_w", "/mean_power_w"),
     ("mean_positive_power_w", "/mean_positive_power_w"),
@@ -61,9 +61,17 @@ const QUANTITY_KEYS: [(&str, &str); 10] = [
     ("tip_bending_amplitude_deg", "/amplitude_deg/tip_bending"),
     ("phase_lag_deg", "/phase_lag_deg"),
     ("cycles", "/cycles"),
+    ("max_floquet_modulus", "/stability/max_floquet_modulus"),
 ];
 
 fn assert_row_equals_simulate(header: &[String], row: &[String], sim: &serde_json::Value) {
+    let stable = header.iter().position(|h| h == "stable").unwrap();
+    let expected = if sim["stability"]["stable"].as_bool().unwrap() {
+        "1"
+    } else {
+        "0"
+    };
+    assert_eq!(row[stable], expected);
     for (column, pointer) in QUANTITY_KEYS {
         let k = header.iter().position(|h| h == column).unwrap();
         let ours: f64 = row[k].parse().unwrap();
@@ -99,7 +107,7 @@ fn grey_pixels(path: &Path) -> usize {
     pixels.chunks(3).filter(|p| p == &[206, 204, 200]).count()
 }
 
-const PLOTTED: [&str; 7] = [
+const PLOTTED: [&str; 8] = [
     "mean_lift_n",
     "mean_power_w",
     "lift_per_power_n_per_w",
@@ -107,6 +115,7 @@ const PLOTTED: [&str; 7] = [
     "alpha_amplitude_deg",
     "tip_twist_amplitude_deg",
     "tip_bending_amplitude_deg",
+    "max_floquet_modulus",
 ];
 
 #[test]
@@ -126,7 +135,8 @@ fn one_axis_rows_equal_simulate_and_plots_decode() {
         header.join(","),
         "index,amplitude_deg,mean_lift_n,mean_power_w,mean_positive_power_w,\
          lift_per_power_n_per_w,phi_w_amplitude_deg,alpha_amplitude_deg,\
-         tip_twist_amplitude_deg,tip_bending_amplitude_deg,phase_lag_deg,cycles,error"
+         tip_twist_amplitude_deg,tip_bending_amplitude_deg,phase_lag_deg,cycles,\
+         max_floquet_modulus,stable,error"
     );
     assert_eq!(rows.len(), 3);
     let index: Vec<&str> = rows.iter().map(|r| r[0].as_str()).collect();

@@ -82,6 +82,10 @@ pub enum Constraint {
     MaxDriverTorqueNm(f64),
     /// Peak driver power max P(t) ≤ limit: g = 1 − peak/limit.
     MaxDriverPowerW(f64),
+    /// `require_stable`: the largest Floquet multiplier (in-plane pair
+    /// excluded) ≤ limit = 1: g = 1 − |μ|max/limit (NaN, so infeasible,
+    /// when the orbit has no multipliers).
+    MaxFloquetModulus(f64),
 }
 
 /// What the actuator must supply over the final cycle.
@@ -116,6 +120,7 @@ impl Constraint {
             Constraint::MaxTipBendingDeg(_) => "max_tip_bending_deg",
             Constraint::MaxDriverTorqueNm(_) => "max_driver_torque_nm",
             Constraint::MaxDriverPowerW(_) => "max_driver_power_w",
+            Constraint::MaxFloquetModulus(_) => "require_stable",
         }
     }
 
@@ -126,7 +131,8 @@ impl Constraint {
             | Constraint::MaxPitchAmplitudeDeg(l)
             | Constraint::MaxTipBendingDeg(l)
             | Constraint::MaxDriverTorqueNm(l)
-            | Constraint::MaxDriverPowerW(l) => l,
+            | Constraint::MaxDriverPowerW(l)
+            | Constraint::MaxFloquetModulus(l) => l,
         }
     }
 
@@ -141,6 +147,7 @@ impl Constraint {
             Constraint::MaxTipBendingDeg(l) => 1.0 - r.amplitude_deg.tip_bending / l,
             Constraint::MaxDriverTorqueNm(l) => peaks().map_or(f64::NAN, |p| 1.0 - p.torque_nm / l),
             Constraint::MaxDriverPowerW(l) => peaks().map_or(f64::NAN, |p| 1.0 - p.power_w / l),
+            Constraint::MaxFloquetModulus(l) => 1.0 - r.stability.max_floquet_modulus / l,
         }
     }
 }
@@ -285,6 +292,9 @@ impl WingDesign {
                 require_positive(key, l)?;
                 constraints.push(make(l));
             }
+        }
+        if spec.require_stable {
+            constraints.push(Constraint::MaxFloquetModulus(1.0));
         }
         Ok(WingDesign {
             base,
@@ -622,6 +632,30 @@ mod tests {
                 constraint: "max_driver_torque_nm"
             }
         );
+    }
+
+    #[test]
+    fn stability_constraint() {
+        let d = problem(HAWKMOTH_BENCHMARK, &["optimize.require_stable=true"])
+            .design(None)
+            .unwrap();
+        assert_eq!(d.num_constraints(), 2);
+        let mut r = crate::io::output::tests::sample_result();
+        // The sample orbit's largest multiplier is 0.63: g = 1 − 0.63.
+        assert!((d.assess(&r).unwrap().constraints[1] - 0.37).abs() < 1e-12);
+        r.stability.max_floquet_modulus = 1.2;
+        let e = d.assess(&r).unwrap();
+        assert!((e.constraints[1] + 0.2).abs() < 1e-12);
+        assert!(!e.is_feasible());
+        // A non-boolean is refused with the field named.
+        let e = ProblemFile::from_toml(
+            HAWKMOTH_BENCHMARK,
+            "t",
+            &parse_overrides(&["optimize.require_stable=2"]).unwrap(),
+        )
+        .unwrap_err()
+        .to_string();
+        assert!(e.contains("require_stable"), "{e}");
     }
 
     #[test]

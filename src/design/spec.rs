@@ -35,6 +35,10 @@ pub struct OptimizeSpec {
     /// Optional constraint on the peak driver power max P(t) over the cycle.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub max_driver_power_w: Option<f64>,
+    /// Constraint: the optimum's orbit is stable (largest Floquet
+    /// multiplier, in-plane pair excluded, ≤ 1).
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub require_stable: bool,
     /// The optimizer; the optimizer's default when absent.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub method: Option<crate::optimize::Method>,

@@ -19,6 +19,7 @@ pub fn history_header(design: &WingDesign) -> Vec<String> {
             "mean_power_w",
             "mean_positive_power_w",
             "lift_per_power_n_per_w",
+            "stable",
         ]
         .map(String::from),
     );
@@ -34,7 +35,7 @@ pub fn history_header(design: &WingDesign) -> Vec<String> {
 
 /// One row of `history.csv`: index, variables in physical units, the
 /// simulation's means (empty when it failed), PL with the problem's power
-/// measure, the normalised constraints, feasibility and the failure reason.
+/// measure, whether the orbit is stable (Floquet), the normalised constraints, feasibility and the failure reason.
 pub fn history_row(
     design: &WingDesign,
     index: usize,
@@ -50,6 +51,10 @@ pub fn history_row(
     row.push(cell(r.as_ref().map(|r| r.mean_positive_power_w)));
     let eval = outcome.as_ref().ok();
     row.push(cell(eval.map(|e| e.objective)));
+    row.push(
+        r.as_ref()
+            .map_or_else(String::new, |r| r.stability.stable.to_string()),
+    );
     row.extend(
         (0..design.constraints().len())
             .map(|k| cell(eval.and_then(|e| e.constraints.get(k).copied()))),

@@ -212,11 +212,17 @@ pub fn optimize_text(origin: &str, report: &OptimizeReport<'_>) -> String {
         if let Some(r) = &p.result {
             let _ = writeln!(
                 t,
-                "    L̄ {}, P̄ {}, P̄₊ {}, PL {}",
+                "    L̄ {}, P̄ {}, P̄₊ {}, PL {}; orbit {} (largest Floquet |μ| {:.3})",
                 qty(r.mean_lift_n, "N"),
                 qty(r.mean_power_w, "W"),
                 qty(r.mean_positive_power_w, "W"),
-                qty(p.lift_per_power_n_per_w.unwrap_or(f64::NAN), "N/W")
+                qty(p.lift_per_power_n_per_w.unwrap_or(f64::NAN), "N/W"),
+                if r.stability.stable {
+                    "stable"
+                } else {
+                    "UNSTABLE"
+                },
+                r.stability.max_floquet_modulus
             );
         }
         if let (false, Some(v)) = (p.feasible, p.violation) {
@@ -255,7 +261,9 @@ fn constraint_limit(c: &Constraint) -> String {
         .into_iter()
         .find(|(suffix, _)| name.ends_with(suffix))
         .map_or("", |(_, u)| u);
-    if unit == "°" {
+    if matches!(c, Constraint::MaxFloquetModulus(_)) {
+        "true".to_string()
+    } else if unit == "°" {
         format!("{}°", sig3(c.limit()))
     } else {
         qty(c.limit(), unit)

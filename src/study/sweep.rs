@@ -34,7 +34,7 @@ impl Quantity {
 }
 
 /// What every point reports, in CSV column order.
-pub const QUANTITIES: [Quantity; 10] = [
+pub const QUANTITIES: [Quantity; 12] = [
     Quantity {
         column: "mean_lift_n",
         symbol: "L̄",
@@ -114,6 +114,22 @@ pub const QUANTITIES: [Quantity; 10] = [
         unit: "",
         plotted: false,
         get: |r| r.cycles as f64,
+    },
+    Quantity {
+        column: "max_floquet_modulus",
+        symbol: "|μ|max",
+        name: "largest Floquet multiplier (in-plane pair excluded)",
+        unit: "",
+        plotted: true,
+        get: |r| r.stability.max_floquet_modulus,
+    },
+    Quantity {
+        column: "stable",
+        symbol: "stable",
+        name: "stable orbit (1) or not (0)",
+        unit: "",
+        plotted: false,
+        get: |r| f64::from(u8::from(r.stability.stable)),
     },
 ];
 
