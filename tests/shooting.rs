@@ -279,3 +279,27 @@ fn mixing_converges_to_an_unstable_beetle_orbit() {
     assert!(!s.stable);
     assert!(s.max_floquet_modulus > 1.2, "{}", s.max_floquet_modulus);
 }
+
+/// The same beetle from the default search (shooting, which stalls and
+/// hands its best state to Anderson mixing) reaches a different periodic
+/// state, a stable one: the beetle has at least two orbits, and the
+/// multipliers tell the designer which one the wing would settle on.
+#[test]
+fn default_search_finds_a_stable_beetle_orbit_beside_the_unstable_one() {
+    let p = flapopt::test_models::beetle();
+    let mut q = p.clone();
+    q.numerics.acceleration = Acceleration::Anderson;
+    let (a, b) = (run(&p), run(&q));
+    eprintln!(
+        "beetle default: L̄ {:.5} N, max |μ| {:.4}; anderson: L̄ {:.5} N, max |μ| {:.4}",
+        a.mean_lift_n,
+        a.stability.max_floquet_modulus,
+        b.mean_lift_n,
+        b.stability.max_floquet_modulus
+    );
+    assert!(a.status.converged && b.status.converged);
+    assert!(a.stability.stable && a.stability.max_floquet_modulus < 0.9);
+    assert!(!b.stability.stable);
+    // Two orbits, not one orbit to two tolerances.
+    assert!((a.mean_lift_n / b.mean_lift_n - 1.0).abs() > 1e-2);
+}

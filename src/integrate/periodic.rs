@@ -307,9 +307,12 @@ impl Search<'_> {
                 if !floquet || !best.full {
                     // Converged on a steering cycle, or far from the last
                     // monodromy: the orbit at full accuracy and its
-                    // stability are wanted, so run it once more.
+                    // stability are wanted, so run it once more (and go on
+                    // from there should it land above the tolerance).
                     let x = best.x.clone();
                     best = self.eval_at(&x, !floquet, Accuracy::Full)?;
+                    current = best.cycle.monodromy.is_some();
+                    continue;
                 }
                 return Ok(Ok(self.done(best, Acceleration::Shooting)));
             }
@@ -416,9 +419,18 @@ impl Search<'_> {
             residual = e.residual;
             if residual <= self.set.tol {
                 // The orbit's stability: the converged start once more, with
-                // its monodromy (the same cycle, so the same means).
+                // its monodromy (the same cycle up to the step tolerance).
+                // Should that repetition land just above the tolerance (an
+                // unstable orbit magnifies the step errors), the converged
+                // cycle is the one reported, with the repetition's monodromy.
                 let fin = self.eval(&e.x, true)?;
-                return Ok(self.done(fin, solver));
+                let reported = if fin.residual <= self.set.tol {
+                    fin
+                } else {
+                    self.stats.periodic_residual = e.residual;
+                    e
+                };
+                return Ok(self.done(reported, solver));
             }
             if residual < 0.5 * lowest {
                 (lowest, since_lowest) = (residual, 0);

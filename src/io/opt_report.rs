@@ -383,7 +383,7 @@ mod tests {
         assert_eq!(
             lines[0],
             "index,k_alpha_nm_per_rad,k_phi_nm_per_rad,amplitude_deg,mean_lift_n,mean_power_w,\
-             mean_positive_power_w,lift_per_power_n_per_w,g_min_lift_n,feasible,failure"
+             mean_positive_power_w,lift_per_power_n_per_w,stable,g_min_lift_n,feasible,failure"
         );
         assert_eq!(lines.len(), 9);
         assert!(lines[1].starts_with("0,0.0001,0.3"), "{}", lines[1]);
