@@ -17,7 +17,7 @@ pub use crate::integrate::record::{Stats, TimeSeries};
 
 /// How the periodic state was found: the solver and the final cycle-start
 /// mismatch against its tolerance (scaled units, docs/numerics.md).
-#[derive(Clone, Debug, PartialEq, Serialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, serde::Deserialize)]
 pub struct Status {
     /// The solver that produced the state (`anderson` when shooting fell
     /// back to it).
@@ -42,7 +42,7 @@ pub struct PeriodicState {
 }
 
 /// Half peak-to-peak amplitudes over the final cycle, in degrees.
-#[derive(Clone, Debug, PartialEq, Serialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, serde::Deserialize)]
 #[non_exhaustive]
 pub struct Amplitudes {
     pub phi_w: f64,
@@ -52,7 +52,7 @@ pub struct Amplitudes {
 }
 
 /// What one simulation reports.
-#[derive(Clone, Debug, PartialEq, Serialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, serde::Deserialize)]
 #[non_exhaustive]
 pub struct SimResult {
     pub mean_lift_n: f64,

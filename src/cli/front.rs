@@ -13,15 +13,18 @@ use std::io::Write;
 
 use clap::Args;
 use serde::Serialize;
+use serde_json::json;
 
-use super::optimize::{settings, RunArgs};
+use super::control::{interrupted, interruption, Control, RunDir};
+use super::optimize::{run_logged, settings, RunArgs};
 use super::progress::Progress;
 use super::{CliError, Format, ProblemArgs};
 use crate::design::{DesignVariable, PowerMeasure, RunChoice};
 use crate::io::front::{front_text, write_front_csv, write_front_png, FrontRow};
-use crate::io::output::{create_out_dir, to_json, write_text, VERSION};
+use crate::io::journal::Journal;
+use crate::io::output::{to_json, write_text, VERSION};
 use crate::io::{parse_overrides, ProblemFile};
-use crate::optimize::{optimize, Record};
+use crate::optimize::StopReason;
 use crate::params::ThoraxModel;
 
 #[derive(Debug, Args)]
@@ -34,6 +37,8 @@ pub struct FrontArgs {
     /// One optimisation per lift and thorax, each with these choices.
     #[command(flatten)]
     pub run: RunArgs,
+    #[command(flatten)]
+    pub control: Control,
 }
 
 /// `A..B:N` as N evenly spaced values from A to B (A > 0, B > A, N ≥ 2).
@@ -84,6 +89,10 @@ struct FrontReport<'a> {
     settings: &'a RunChoice,
     rows: &'a [FrontRow],
     problem: &'a ProblemFile,
+    /// The seed of every optimisation (the default when none was given).
+    seed: u64,
+    /// Worker threads the run used (the results do not depend on them).
+    threads: usize,
     version: &'static str,
 }
 
@@ -111,9 +120,19 @@ pub(super) fn run(args: &FrontArgs, stdout: &mut dyn Write) -> Result<(), CliErr
         .collect();
     let choice =
         RunChoice::resolve(own.optimize.as_ref(), &args.run.choice()).map_err(in_problem)?;
-    if let Some(dir) = &args.problem.out {
-        create_out_dir(dir)?;
-    }
+    let threads = args.control.threads()?;
+    let run_dir = match &args.problem.out {
+        Some(dir) => {
+            let fingerprint = json!({"problem": &own, "min_lift_n": &lifts, "choice": &choice});
+            Some(RunDir::begin(
+                dir,
+                "front",
+                fingerprint,
+                args.control.resume,
+            )?)
+        }
+        None => None,
+    };
     let mut thoraxes = vec![(own.params.thorax.model, own.clone())];
     if own.params.thorax.model == ThoraxModel::Compliant {
         let mut sets = args.problem.set.clone();
@@ -121,21 +140,28 @@ pub(super) fn run(args: &FrontArgs, stdout: &mut dyn Write) -> Result<(), CliErr
         let rigid = ProblemFile::load(args.problem.problem.as_deref(), &parse_overrides(&sets)?)?;
         thoraxes.push((ThoraxModel::Rigid, rigid));
     }
-    let per_run = settings(&own.design(Some(lifts[0])).map_err(in_problem)?, &choice)?.budget;
+    let first = settings(&own.design(Some(lifts[0])).map_err(in_problem)?, &choice)?;
+    let per_run = first.budget;
     let progress = Progress::new(
         Some(per_run * lifts.len() * thoraxes.len()),
         args.problem.format == Format::Text,
     );
     let mut rows = Vec::new();
+    let mut tally = Tally::default();
+    let journal = run_dir.as_ref().map(|d| &d.journal);
+    let pool = Control::pool(threads)?;
     for (thorax, problem) in &thoraxes {
-        rows.extend(front_of(
-            *thorax,
-            problem,
-            &lifts,
-            &choice,
-            &progress,
-            &in_problem,
-        )?);
+        let context = Context {
+            lifts: &lifts,
+            choice: &choice,
+            progress: &progress,
+            journal,
+            in_problem: &in_problem,
+        };
+        rows.extend(pool.install(|| front_of(*thorax, problem, &context, &mut tally))?);
+        if tally.stopped {
+            break;
+        }
     }
     progress.finish();
 
@@ -147,6 +173,8 @@ pub(super) fn run(args: &FrontArgs, stdout: &mut dyn Write) -> Result<(), CliErr
         settings: &choice,
         rows: &rows,
         problem: &own,
+        seed: first.seed,
+        threads,
         version: VERSION,
     };
     let mut written = Vec::new();
@@ -165,6 +193,23 @@ pub(super) fn run(args: &FrontArgs, stdout: &mut dyn Write) -> Result<(), CliErr
         let summary = dir.join("summary.json");
         write_text(&summary, &to_json(&report)?)?;
         written.extend([csv, png, summary]);
+    }
+    if let Some(d) = run_dir {
+        let dir = d.dir.display().to_string();
+        let computed = d.journal.appended();
+        d.finish(!tally.stopped, tally.reused)?;
+        if tally.stopped {
+            return Err(interruption(format!(
+                "{} finished rows and every evaluation kept in {dir}",
+                rows.len()
+            )));
+        }
+        if tally.reused > 0 {
+            eprintln!(
+                "resumed: {} evaluations reused, {computed} computed",
+                tally.reused
+            );
+        }
     }
     let text = match args.problem.format {
         Format::Json => to_json(&report)?,
@@ -191,15 +236,31 @@ pub(super) fn run(args: &FrontArgs, stdout: &mut dyn Write) -> Result<(), CliErr
     Ok(())
 }
 
-/// The front of one thorax: rows in ascending required lift.
+/// What every optimisation of a front shares.
+struct Context<'a> {
+    lifts: &'a [f64],
+    choice: &'a RunChoice,
+    progress: &'a Progress,
+    journal: Option<&'a Journal>,
+    in_problem: &'a (dyn Fn(crate::design::DesignError) -> CliError + Sync),
+}
+
+/// Evaluations reused so far, and whether Ctrl-C stopped the front.
+#[derive(Default)]
+struct Tally {
+    reused: usize,
+    stopped: bool,
+}
+
+/// The front of one thorax: rows in ascending required lift (on Ctrl-C,
+/// the rows of the finished optimisations).
 fn front_of(
     thorax: ThoraxModel,
     problem: &ProblemFile,
-    lifts: &[f64],
-    choice: &RunChoice,
-    progress: &Progress,
-    in_problem: &dyn Fn(crate::design::DesignError) -> CliError,
+    cx: &Context<'_>,
+    tally: &mut Tally,
 ) -> Result<Vec<FrontRow>, CliError> {
+    let (lifts, in_problem) = (cx.lifts, cx.in_problem);
     let mut rows = Vec::with_capacity(lifts.len());
     // The previous (higher-lift) optimum: start point, and fallback design.
     let mut neighbour: Option<Found> = None;
@@ -211,12 +272,23 @@ fn front_of(
                 eprintln!("{notice}");
             }
         }
-        let mut s = settings(&design, choice)?;
+        let mut s = settings(&design, cx.choice)?;
         if start.is_some() {
             s.start = start.clone();
         }
-        let on_record = |r: &Record| progress.record_evaluation(r);
-        let run = optimize(&design, &s, Some(&on_record))?;
+        let id = format!("{thorax:?}@{lift}");
+        let run = run_logged(
+            &design,
+            &s,
+            cx.progress,
+            None,
+            cx.journal.map(|j| (j, &*id)),
+        )?;
+        tally.reused += run.reused;
+        if interrupted() && run.stop_reason == StopReason::Interrupted {
+            tally.stopped = true;
+            break;
+        }
         let shown = run.best_record().or(run.least_violation_record());
         let mut found = shown.map(|rec| {
             let result = design.result_at(&rec.x);

@@ -1,5 +1,6 @@
 //! The `flapopt` command line: argument definitions and the commands.
 
+mod control;
 mod front;
 mod merge;
 mod optimize;
@@ -31,7 +32,7 @@ use crate::simulate::SimError;
     name = "flapopt",
     version,
     about,
-    after_help = "Exit codes: 0 success, 2 bad input (problem file, --set, flags), 1 run failure (no simulation result, unwritable output)."
+    after_help = "Exit codes: 0 success, 2 bad input (problem file, --set, flags, a --resume with other inputs), 1 run failure (no simulation result, unwritable output), 130 stopped by Ctrl-C (finished evaluations kept; the message says how to resume)."
 )]
 pub struct Cli {
     #[command(subcommand)]
@@ -96,6 +97,11 @@ pub enum CliError {
     Sweep(#[from] SweepError),
     #[error(transparent)]
     Merge(#[from] crate::io::sweep_merge::MergeError),
+    #[error(transparent)]
+    Resume(#[from] crate::io::journal::ResumeError),
+    /// Stopped by Ctrl-C, with what was kept and how to continue.
+    #[error("interrupted: {kept}; continue with: {resume}")]
+    Interrupted { kept: String, resume: String },
     /// A missing or contradictory argument.
     #[error("{0}")]
     Usage(String),
@@ -121,7 +127,9 @@ impl CliError {
             | CliError::Sweep(SweepError::Axis { .. })
             | CliError::Merge(_)
             | CliError::Usage(_)
+            | CliError::Resume(_)
             | CliError::Output(OutputError::CreateDir { .. }) => EXIT_BAD_INPUT,
+            CliError::Interrupted { .. } => control::EXIT_INTERRUPTED,
             CliError::Sweep(_) => EXIT_RUN_FAILURE,
             CliError::Optimizer(crate::optimize::OptError::Solver(_)) => EXIT_RUN_FAILURE,
             CliError::Optimizer(_) => EXIT_BAD_INPUT,

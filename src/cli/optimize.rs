@@ -1,17 +1,22 @@
 //! `flapopt optimize`: the wing design study of a problem's `[optimize]`.
 
 use std::io::Write;
+use std::ops::ControlFlow;
+use std::sync::Mutex;
 
 use clap::Args;
+use serde_json::json;
 
+use super::control::{interrupted, interruption, Control, RunDir};
 use super::{CliError, Format, ProblemArgs};
 use crate::design::{RunChoice, WingDesign};
 use crate::io::history::HistoryLog;
+use crate::io::journal::Journal;
 use crate::io::opt_report::{optimize_text, write_optimize_outputs, OptimizeReport};
-use crate::io::output::{create_out_dir, timeseries_columns, to_json, write_columns_csv};
+use crate::io::output::{timeseries_columns, to_json, write_columns_csv, OutputError};
 use crate::io::timeseries_plot::write_timeseries_pngs;
 use crate::io::vehicle::VehicleReport;
-use crate::optimize::{optimize, Method, OptResult, Record, Settings};
+use crate::optimize::{Method, OptResult, Record, Runner, Settings, StopReason};
 use crate::simulate::simulate;
 
 use super::progress::Progress;
@@ -25,6 +30,8 @@ pub struct OptimizeArgs {
     pub min_lift: Option<f64>,
     #[command(flatten)]
     pub run: RunArgs,
+    #[command(flatten)]
+    pub control: Control,
 }
 
 /// The optimizer choices of `optimize` and `front`.
@@ -64,29 +71,51 @@ pub(super) fn run(args: &OptimizeArgs, stdout: &mut dyn Write) -> Result<(), Cli
     }
     let choice =
         RunChoice::resolve(problem.optimize.as_ref(), &args.run.choice()).map_err(in_problem)?;
-    // With --out, history.csv grows as evaluations finish, so an interrupted
-    // run loses nothing; it is rewritten whole at the end.
-    let log = match &args.problem.out {
+    let settings = settings(&design, &choice)?;
+    let threads = args.control.threads()?;
+    // With --out, every finished evaluation goes to the journal (for
+    // --resume) and to history.csv at once; history.csv is rewritten whole
+    // at the end.
+    let (run_dir, log) = match &args.problem.out {
         Some(dir) => {
-            create_out_dir(dir)?;
-            Some(HistoryLog::create(&dir.join("history.csv"), &design)?)
+            let fingerprint = json!({
+                "problem": &problem,
+                "min_lift_n": args.min_lift,
+                "settings": &settings,
+            });
+            let run_dir = RunDir::begin(dir, "optimize", fingerprint, args.control.resume)?;
+            let log = HistoryLog::create(&dir.join("history.csv"), &design)?;
+            (Some(run_dir), Some(log))
         }
-        None => None,
+        None => (None, None),
     };
-    let run = run_optimizer(
-        &design,
-        &choice,
-        args.problem.format == Format::Text,
-        log.as_ref(),
-    )?;
-    let mut report = OptimizeReport::new(&design, &run, &choice, &problem, design.constraints())
-        .with_sensitivity(&design, &run);
+    let progress = Progress::new(Some(settings.budget), args.problem.format == Format::Text);
+    let run = Control::pool(threads)?.install(|| {
+        run_logged(
+            &design,
+            &settings,
+            &progress,
+            log.as_ref(),
+            run_dir.as_ref().map(|d| (&d.journal, "")),
+        )
+    });
+    progress.finish();
+    let run = run?;
+    // Stopped by Ctrl-C: keep what is done, skip the extra simulations.
+    let stopped = interrupted() && run.stop_reason == StopReason::Interrupted;
+    let mut report = OptimizeReport::new(&design, &run, &choice, &problem, design.constraints());
+    report.seed = settings.seed;
+    report.threads = threads;
+    if !stopped {
+        report = Control::pool(threads)?.install(|| report.with_sensitivity(&design, &run));
+    }
     // The reported point again, for its final cycle (the design problem
     // keeps no time histories): the vehicle figures and the plots need it.
     let shown = run
         .best
         .or(run.least_violation)
-        .and_then(|i| run.history.get(i));
+        .and_then(|i| run.history.get(i))
+        .filter(|_| !stopped);
     let shown = match shown {
         Some(rec) if problem.vehicle.is_some() || args.problem.out.is_some() => {
             let params = design.params_at(&rec.x);
@@ -117,6 +146,24 @@ pub(super) fn run(args: &OptimizeArgs, stdout: &mut dyn Write) -> Result<(), Cli
         }
         None => Vec::new(),
     };
+    if let Some(d) = run_dir {
+        let dir = d.dir.display().to_string();
+        let kept = d.journal.recorded() + d.journal.appended();
+        d.finish(!stopped, run.reused)?;
+        if stopped {
+            return Err(interruption(format!(
+                "{kept} evaluations kept in {dir} (summary.json of the first {} written)",
+                run.evaluations
+            )));
+        }
+        if run.reused > 0 {
+            eprintln!(
+                "resumed: {} evaluations reused, {} computed",
+                run.reused,
+                run.evaluations - run.reused
+            );
+        }
+    }
     let text = match args.problem.format {
         Format::Json => to_json(&report)?,
         Format::Text => {
@@ -149,30 +196,47 @@ pub(super) fn settings(design: &WingDesign, choice: &RunChoice) -> Result<Settin
     Ok(settings)
 }
 
-/// Run the chosen optimizer on the design problem, with a progress bar on
-/// stderr (hidden when stderr is not a terminal or the output is JSON).
-fn run_optimizer(
+/// Run the optimizer of `settings` on the design problem (in the current
+/// rayon pool), counting each finished evaluation on `progress`, appending
+/// it to `log` and to the journal (as optimisation `id`, whose recorded
+/// evaluations are reused), and stopping on Ctrl-C.
+pub(super) fn run_logged(
     design: &WingDesign,
-    choice: &RunChoice,
-    show_progress: bool,
+    settings: &Settings,
+    progress: &Progress,
     log: Option<&HistoryLog<'_>>,
+    journal: Option<(&Journal, &str)>,
 ) -> Result<OptResult, CliError> {
-    let settings = settings(design, choice)?;
-    let progress = Progress::new(Some(settings.budget), show_progress);
-    let log_failure = std::sync::Mutex::new(None);
-    let on_record = |r: &Record| {
-        if let Some(Err(e)) = log.map(|l| l.append(&r.x, &r.outcome)) {
-            log_failure
+    let failure = Mutex::new(None);
+    let keep = |written: Result<(), OutputError>| {
+        if let Err(e) = written {
+            failure
                 .lock()
                 .unwrap_or_else(|p| p.into_inner())
                 .get_or_insert(e);
         }
-        progress.record_evaluation(r)
     };
-    let result = optimize(design, &settings, Some(&on_record));
-    progress.finish();
+    let on_record = |r: &Record| {
+        if let Some((j, id)) = journal {
+            keep(j.append(id, r, design.result_at(&r.x).as_ref()));
+        }
+        if let Some(l) = log {
+            keep(l.append(&r.x, &r.outcome));
+        }
+        progress.record_evaluation(r);
+        if interrupted() {
+            ControlFlow::Break(())
+        } else {
+            ControlFlow::Continue(())
+        }
+    };
+    let mut runner = Runner::new(design, settings)?.observe(&on_record);
+    if let Some((j, id)) = journal {
+        runner = runner.replay(j.replay(id, design));
+    }
+    let result = runner.run();
     let r = result?;
-    if let Some(e) = log_failure.into_inner().unwrap_or_else(|p| p.into_inner()) {
+    if let Some(e) = failure.into_inner().unwrap_or_else(|p| p.into_inner()) {
         return Err(e.into());
     }
     Ok(r)

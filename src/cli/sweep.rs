@@ -10,10 +10,11 @@ use clap::Args;
 use csv::StringRecord;
 use serde_json::json;
 
+use super::control::{begin_stamp, interrupted, interruption, Control};
 use super::progress::Progress;
 use super::{CliError, Format, ProblemArgs};
 use crate::io::map_plot::write_sweep_plots;
-use crate::io::output::{create_out_dir, to_json, VERSION};
+use crate::io::output::{to_json, OutputError, VERSION};
 use crate::io::sweep_merge::{SweepDescriptor, TABLE};
 use crate::io::sweep_problem::Sweep;
 use crate::io::sweep_table::{
@@ -33,17 +34,19 @@ pub struct SweepArgs {
     /// Second axis, for a map (same form as --x).
     #[arg(long = "y", value_name = "VAR=MIN..MAX:N[:log]")]
     pub y: Option<String>,
-    /// Worker threads (default: one per core).
-    #[arg(long, value_name = "N")]
-    pub threads: Option<usize>,
     /// Compute only shard I of N (I from 0 to N-1), for job arrays; join
     /// the shards with `flapopt merge`.
     #[arg(long, value_name = "I/N")]
     pub shard: Option<String>,
+    #[command(flatten)]
+    pub control: Control,
 }
 
-/// The most worker threads `--threads` accepts.
-const MAX_THREADS: usize = 1024;
+/// Why the workers stopped early.
+enum Stop {
+    Output(OutputError),
+    Interrupted,
+}
 
 pub(super) fn run(args: &SweepArgs, stdout: &mut dyn Write) -> Result<(), CliError> {
     let x = match (&args.x, &args.y) {
@@ -60,15 +63,7 @@ pub(super) fn run(args: &SweepArgs, stdout: &mut dyn Write) -> Result<(), CliErr
         .map(|y| Axis::parse("--y", y))
         .transpose()?;
     let shard = args.shard.as_deref().map(str::parse::<Shard>).transpose()?;
-    let threads = match args.threads {
-        Some(n) if !(1..=MAX_THREADS).contains(&n) => {
-            return Err(CliError::Usage(format!(
-                "--threads {n}: must be between 1 and {MAX_THREADS}"
-            )))
-        }
-        Some(n) => n,
-        None => rayon::current_num_threads(),
-    };
+    let threads = args.control.threads()?;
     let problem = args.problem.load()?;
     let sweep = Sweep::new(
         problem,
@@ -78,20 +73,59 @@ pub(super) fn run(args: &SweepArgs, stdout: &mut dyn Write) -> Result<(), CliErr
     )?;
 
     let started = Instant::now();
-    let progress = Progress::points(sweep.indices().len(), std::io::stderr().is_terminal());
+    let visible = std::io::stderr().is_terminal();
     let axes = &sweep.grid.axes;
     let (table, written) = match &args.problem.out {
         Some(dir) => {
-            create_out_dir(dir)?;
-            let mut written = vec![SweepDescriptor::new(&sweep, shard)?.write(dir)?];
-            let csv = SweepCsv::create(&dir.join(TABLE), axes)?;
-            let outcome = sweep.run(threads, &|p| {
+            let descriptor = SweepDescriptor::new(&sweep, shard, Some(threads))?;
+            let (stamp, resuming) =
+                begin_stamp(dir, "sweep", descriptor.fingerprint(), args.control.resume)?;
+            let mut written = vec![descriptor.write(dir)?];
+            let (csv, done) = if resuming {
+                SweepCsv::resume(&dir.join(TABLE), axes, sweep.indices())?
+            } else {
+                (
+                    SweepCsv::create(&dir.join(TABLE), axes)?,
+                    Default::default(),
+                )
+            };
+            if resuming {
+                eprintln!(
+                    "resuming: {} points recorded in {}",
+                    done.len(),
+                    dir.display()
+                );
+            }
+            let progress = Progress::points(sweep.indices().len() - done.len(), visible);
+            let outcome = sweep.run_skipping(threads, &|i| done.contains(&i), &|p| {
                 progress.point(p.outcome.is_err());
-                csv.append(&p)
+                csv.append(&p).map_err(Stop::Output)?;
+                if interrupted() {
+                    Err(Stop::Interrupted)
+                } else {
+                    Ok(())
+                }
             });
             progress.finish();
-            outcome??;
+            let stopped = match outcome? {
+                Ok(()) => false,
+                Err(Stop::Interrupted) => true,
+                Err(Stop::Output(e)) => return Err(e.into()),
+            };
             let table = csv.finish()?;
+            let computed = table.rows.len() - done.len();
+            stamp.finish(dir, !stopped, done.len(), computed)?;
+            if stopped {
+                return Err(interruption(format!(
+                    "{} of {} points kept in {}",
+                    table.rows.len(),
+                    sweep.indices().len(),
+                    dir.display()
+                )));
+            }
+            if resuming {
+                eprintln!("resumed: {} points reused, {computed} computed", done.len());
+            }
             written.push(dir.join(TABLE));
             // A shard holds part of the grid: merge draws the pictures.
             if shard.is_none_or(|s| s.count == 1) {
@@ -100,6 +134,7 @@ pub(super) fn run(args: &SweepArgs, stdout: &mut dyn Write) -> Result<(), CliErr
             (table, written)
         }
         None => {
+            let progress = Progress::points(sweep.indices().len(), visible);
             let rows = Mutex::new(Vec::new());
             let outcome = sweep.run(threads, &|p| {
                 progress.point(p.outcome.is_err());

@@ -366,6 +366,12 @@ impl WingDesign {
         self.lock().get(&key(x)).cloned()
     }
 
+    /// Files the result of an evaluation made by an earlier run (`--resume`),
+    /// as if `x` had been evaluated here.
+    pub fn remember(&self, x: &[f64], result: SimResult) {
+        self.lock().insert(key(x), result);
+    }
+
     fn lock(&self) -> std::sync::MutexGuard<'_, HashMap<Vec<u64>, SimResult>> {
         self.results.lock().unwrap_or_else(|e| e.into_inner())
     }

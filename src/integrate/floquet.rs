@@ -18,7 +18,7 @@ use serde::Serialize;
 use crate::physics::{dof, NDOF};
 
 /// The stability verdict of a periodic orbit.
-#[derive(Clone, Debug, PartialEq, Serialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, serde::Deserialize)]
 pub struct Stability {
     /// Largest |μ| with the in-plane pair excluded.
     pub max_floquet_modulus: f64,
@@ -29,6 +29,7 @@ pub struct Stability {
     /// The (u, u̇) share of the in-plane eigenvector, and how the pair was
     /// identified.
     pub in_plane_share: f64,
+    #[serde(skip_deserializing, default = "rule")]
     pub in_plane_rule: &'static str,
     /// All multipliers as (re, im), by decreasing modulus.
     pub multipliers: Vec<[f64; 2]>,
@@ -45,6 +46,11 @@ impl Default for Stability {
             multipliers: Vec::new(),
         }
     }
+}
+
+/// The rule of a recorded result read back (this code has only one).
+fn rule() -> &'static str {
+    RULE
 }
 
 const RULE: &str = "largest (u, u_dot) share of the scaled eigenvector, with its conjugate";

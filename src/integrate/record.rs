@@ -9,7 +9,7 @@ use crate::physics::dof;
 use crate::physics::model::Model;
 
 /// Work counters of one evaluation (written into every output).
-#[derive(Clone, Debug, Default, PartialEq, Serialize)]
+#[derive(Clone, Debug, Default, PartialEq, Serialize, serde::Deserialize)]
 #[non_exhaustive]
 pub struct Stats {
     /// Cycles integrated (including the final, recorded one).

@@ -46,6 +46,7 @@ pub(crate) mod tests {
             basins_explored: 2,
             alternatives,
             history,
+            reused: 0,
         }
     }
 

@@ -6,6 +6,7 @@ mod fixtures;
 pub mod format;
 pub mod front;
 pub mod history;
+pub mod journal;
 pub mod map_plot;
 pub mod opt_report;
 pub mod output;

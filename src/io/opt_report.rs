@@ -74,6 +74,10 @@ pub struct OptimizeReport<'a> {
     #[serde(skip_serializing_if = "Option::is_none")]
     pub vehicle: Option<VehicleReport>,
     pub problem: &'a ProblemFile,
+    /// The seed of the run (the default when none was given).
+    pub seed: u64,
+    /// Worker threads the run used (the results do not depend on them).
+    pub threads: usize,
     pub version: &'static str,
 }
 
@@ -164,6 +168,10 @@ impl<'a> OptimizeReport<'a> {
                 .and_then(|i| point_report(design, run, i)),
             vehicle: None,
             problem,
+            seed: settings
+                .seed
+                .unwrap_or_else(|| crate::optimize::Settings::default().seed),
+            threads: rayon::current_num_threads(),
             version: VERSION,
         }
     }

@@ -39,6 +39,10 @@ pub struct SweepDescriptor {
     /// Absent for a whole sweep (and a merged one).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub shard: Option<Shard>,
+    /// Worker threads of the run (absent for a merged sweep; the results
+    /// do not depend on them, and merge does not compare them).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub threads: Option<usize>,
 }
 
 /// Why shards cannot be merged (one line).
@@ -48,7 +52,11 @@ pub struct MergeError(pub String);
 
 impl SweepDescriptor {
     /// The descriptor of `sweep`; `shard` when run with `--shard`.
-    pub fn new(sweep: &Sweep, shard: Option<Shard>) -> Result<Self, OutputError> {
+    pub fn new(
+        sweep: &Sweep,
+        shard: Option<Shard>,
+        threads: Option<usize>,
+    ) -> Result<Self, OutputError> {
         let problem = serde_json::to_value(&sweep.problem).map_err(|e| OutputError::Encode {
             what: "the problem".to_string(),
             reason: e.to_string(),
@@ -61,7 +69,19 @@ impl SweepDescriptor {
             points: sweep.grid.points(),
             min_lift_n: sweep.min_lift_n(),
             shard,
+            threads,
         })
+    }
+
+    /// What `--resume` compares: all but where the problem came from and
+    /// the thread count.
+    pub fn fingerprint(&self) -> Value {
+        let mut v = serde_json::to_value(self).unwrap_or(Value::Null);
+        if let Value::Object(o) = &mut v {
+            o.remove("origin");
+            o.remove("threads");
+        }
+        v
     }
 
     pub fn shard(&self) -> Shard {
@@ -155,7 +175,7 @@ impl SweepDescriptor {
 }
 
 /// The first leaf path where two JSON values differ, with both values.
-fn first_difference(a: &Value, b: &Value, path: &str) -> Option<String> {
+pub(crate) fn first_difference(a: &Value, b: &Value, path: &str) -> Option<String> {
     let join = |k: &str| {
         if path.is_empty() {
             k.to_string()
@@ -269,6 +289,7 @@ pub fn merge_shards(dirs: &[PathBuf]) -> Result<Merged, MergeError> {
     }
     let mut descriptor = first.clone();
     descriptor.shard = None;
+    descriptor.threads = None;
     Ok(Merged {
         descriptor,
         table: SweepTable::new(header, rows),

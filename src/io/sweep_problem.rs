@@ -111,10 +111,21 @@ impl Sweep {
         threads: usize,
         on_point: &(dyn Fn(PointResult) -> Result<(), E> + Sync),
     ) -> Result<Result<(), E>, SweepError> {
+        self.run_skipping(threads, &|_| false, on_point)
+    }
+
+    /// [`Sweep::run`] without the points `skip` says are done (`--resume`).
+    pub fn run_skipping<E: Send>(
+        &self,
+        threads: usize,
+        skip: &(dyn Fn(usize) -> bool + Sync),
+        on_point: &(dyn Fn(PointResult) -> Result<(), E> + Sync),
+    ) -> Result<Result<(), E>, SweepError> {
         Ok(run_points(
             &self.grid,
             self.shard,
             threads,
+            skip,
             &|i| self.run_point(i),
             on_point,
         )?)

@@ -9,13 +9,16 @@
 //! written).
 
 use std::fmt::Write as _;
-use std::fs::File;
+use std::collections::BTreeSet;
+use std::fs::{File, OpenOptions};
+use std::ops::Range;
 use std::path::{Path, PathBuf};
 use std::sync::Mutex;
 
 use csv::StringRecord;
 use serde_json::{Map, Value};
 
+use super::journal::{complete_lines, read_if_present};
 use super::output::{write_text, OutputError};
 use crate::study::{Axis, PointResult, QUANTITIES};
 
@@ -161,6 +164,57 @@ impl SweepCsv {
             header,
             writer: Mutex::new(w),
         })
+    }
+
+    /// `path` of a resumed sweep: its whole rows of points in `own` (each
+    /// once) are kept, the file is rewritten to them, and new rows are
+    /// appended; returns the points kept. A file with other columns is
+    /// refused; a missing or empty one starts afresh.
+    pub fn resume(
+        path: &Path,
+        axes: &[Axis],
+        own: Range<usize>,
+    ) -> Result<(Self, BTreeSet<usize>), OutputError> {
+        let text = read_if_present(path)?;
+        let header = sweep_header(axes);
+        let record = |line: &str| {
+            csv::ReaderBuilder::new()
+                .has_headers(false)
+                .from_reader(line.as_bytes())
+                .records()
+                .next()
+                .and_then(Result::ok)
+        };
+        let mut lines = complete_lines(&text);
+        let Some(head) = lines.next() else {
+            return Ok((SweepCsv::create(path, axes)?, BTreeSet::new()));
+        };
+        if record(head).is_none_or(|h| h.iter().ne(header.iter().map(String::as_str))) {
+            return Err(OutputError::write(
+                path,
+                format!("columns differ from this sweep's ({})", header.join(",")),
+            ));
+        }
+        let mut done = BTreeSet::new();
+        let rows: Vec<StringRecord> = lines
+            .filter_map(record)
+            .filter(|r| r.len() == header.len())
+            .filter(|r| {
+                let i = r.get(0).and_then(|s| s.parse::<usize>().ok());
+                i.is_some_and(|i| own.contains(&i) && done.insert(i))
+            })
+            .collect();
+        SweepTable::new(header.clone(), rows).write_atomic(path)?;
+        let file = OpenOptions::new()
+            .append(true)
+            .open(path)
+            .map_err(|e| OutputError::write(path, e))?;
+        let csv = SweepCsv {
+            path: path.to_path_buf(),
+            header,
+            writer: Mutex::new(csv::Writer::from_writer(file)),
+        };
+        Ok((csv, done))
     }
 
     /// Append one point and flush it to disk.
@@ -362,6 +416,38 @@ mod tests {
             "{text}"
         );
         assert!(text.contains("simulation diverged, badly"), "{text}");
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    /// A resumed table keeps its whole rows of its own points once each,
+    /// drops a cut last line, and appends after them.
+    #[test]
+    fn resume_keeps_whole_rows_and_appends() {
+        let dir = std::env::temp_dir().join(format!("flapopt-sweepres-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let path = dir.join("sweep.csv");
+        let log = SweepCsv::create(&path, &axes()).unwrap();
+        log.append(&point(2, true)).unwrap();
+        log.append(&point(0, false)).unwrap();
+        log.append(&point(2, true)).unwrap();
+        drop(log);
+        let mut text = std::fs::read_to_string(&path).unwrap();
+        text.push_str("1,45,0.00");
+        std::fs::write(&path, &text).unwrap();
+        let (log, done) = SweepCsv::resume(&path, &axes(), 0..3).unwrap();
+        assert_eq!(done.into_iter().collect::<Vec<_>>(), [0, 2]);
+        log.append(&point(1, true)).unwrap();
+        let table = log.finish().unwrap();
+        let again = SweepCsv::create(&dir.join("whole.csv"), &axes()).unwrap();
+        for i in [1, 0, 2] {
+            again.append(&point(i, i != 0)).unwrap();
+        }
+        assert_eq!(table, again.finish().unwrap());
+        let other = vec![Axis::parse("--x", "frequency_hz=20..30:3").unwrap()];
+        let e = SweepCsv::resume(&path, &other, 0..3)
+            .err()
+            .expect("other columns are refused");
+        assert!(e.to_string().contains("columns differ"), "{e}");
         std::fs::remove_dir_all(&dir).unwrap();
     }
 

@@ -16,7 +16,14 @@
 //!   evaluated it, so observers must be `Sync`);
 //! - stops the run when an observer returns [`ControlFlow::Break`] (Ctrl-C,
 //!   a time limit): no new point is reserved after that, every solver sees
-//!   [`Runner::exhausted`], and the result reports [`StopReason::Interrupted`].
+//!   [`Runner::exhausted`], the points of a batch not started yet are left
+//!   out (a batch stops after the evaluations in flight), and the result
+//!   reports [`StopReason::Interrupted`] with the history up to the first
+//!   point left out (observers have seen every finished evaluation);
+//! - replays recorded evaluations ([`Runner::replay`], for `--resume`): a
+//!   reserved point that was recorded takes its recorded outcome instead of
+//!   being evaluated, in the same place of the history and against the same
+//!   budget, so a resumed run is the uninterrupted run, bit for bit.
 //!
 //! A batch ([`Runner::evaluate_batch`]) reserves its new points in input
 //! order (a point's history index is fixed at reservation), evaluates them in
@@ -83,6 +90,9 @@ pub struct OptResult {
     /// `best`), de-duplicated as `alternatives()` describes.
     pub alternatives: Vec<Alternative>,
     pub history: Vec<Record>,
+    /// Evaluations of `history` taken from [`Runner::replay`] records
+    /// instead of being computed.
+    pub reused: usize,
 }
 
 impl OptResult {
@@ -226,6 +236,8 @@ struct State {
     reserved: usize,
     /// History indices of the local solves' end points, in order.
     local_optima: Vec<usize>,
+    /// Records taken from the replayed ones.
+    reused: usize,
 }
 
 impl State {
@@ -259,6 +271,8 @@ pub struct Runner<'a> {
     bounds: Bounds,
     settings: Settings,
     observers: Vec<Observer<'a>>,
+    /// Recorded outcomes by point ([`Runner::replay`]).
+    recorded: HashMap<Key, Result<Evaluation, String>>,
     stopped: AtomicBool,
     state: Mutex<State>,
     done: Condvar,
@@ -277,6 +291,7 @@ impl<'a> Runner<'a> {
             bounds,
             settings: settings.clone(),
             observers: Vec::new(),
+            recorded: HashMap::new(),
             stopped: AtomicBool::new(false),
             state: Mutex::new(State {
                 history: Vec::new(),
@@ -284,6 +299,7 @@ impl<'a> Runner<'a> {
                 memo: HashMap::new(),
                 reserved: 0,
                 local_optima: Vec::new(),
+                reused: 0,
             }),
             done: Condvar::new(),
         })
@@ -292,6 +308,16 @@ impl<'a> Runner<'a> {
     /// Adds an observer (called once per finished evaluation).
     pub fn observe(mut self, observer: Observer<'a>) -> Self {
         self.observers.push(observer);
+        self
+    }
+
+    /// Outcomes recorded by an earlier run of the same problem and settings:
+    /// a point among them is not evaluated again, its recorded outcome is
+    /// used (and observed) when the run reserves it. Points are taken as
+    /// given (not projected): record the `x` of the history.
+    pub fn replay(mut self, recorded: Vec<(Vec<f64>, Result<Evaluation, String>)>) -> Self {
+        self.recorded
+            .extend(recorded.into_iter().map(|(x, o)| (key(&x), o)));
         self
     }
 
@@ -407,9 +433,19 @@ impl<'a> Runner<'a> {
         }
         // 2. Evaluate them in parallel; file and observe each as it finishes.
         fresh.par_iter().for_each(|&(i, index)| {
+            if self.interrupted() {
+                return;
+            }
+            let outcome = match self.recorded.get(&keys[i]) {
+                Some(o) => {
+                    self.lock().reused += 1;
+                    o.clone()
+                }
+                None => self.evaluate_raw(&points[i]),
+            };
             let record = Record {
                 x: points[i].clone(),
-                outcome: self.evaluate_raw(&points[i]),
+                outcome,
             };
             // Every observer sees every record, also after one said stop.
             let mut stop = false;
@@ -422,17 +458,18 @@ impl<'a> Runner<'a> {
             self.lock().finish(index, record);
             self.done.notify_all();
         });
-        // 3. Resolve every point, waiting for ones another batch evaluates.
+        // 3. Resolve every point, waiting for ones another batch evaluates
+        //    (after a stop, a point not in the history has no index).
         let mut st = self.lock();
         let mut result = Vec::with_capacity(keys.len());
         for k in &keys {
             let slot = st.memo.get(k).copied();
             match slot {
                 Some(index) => {
-                    while st.history.len() <= index {
+                    while st.history.len() <= index && !self.interrupted() {
                         st = self.done.wait(st).unwrap_or_else(|e| e.into_inner());
                     }
-                    result.push(Some(index));
+                    result.push((index < st.history.len()).then_some(index));
                 }
                 None => result.push(None),
             }
@@ -479,6 +516,7 @@ impl<'a> Runner<'a> {
             basins_explored: st.local_optima.len(),
             alternatives: alternatives(&history, &self.bounds, best, &st.local_optima),
             history,
+            reused: st.reused,
         }
     }
 }
@@ -544,5 +582,60 @@ mod tests {
         assert!(r.history[0].outcome.is_err(), "NaN objective is a failure");
         assert_eq!(r.best, Some(1)); // x = 0: feasible, objective 0
         assert_eq!(r.least_violation, Some(1));
+    }
+
+    /// A run that replays part of an earlier run's history evaluates only
+    /// the rest and ends with the same result.
+    #[test]
+    fn replay_reuses_recorded_outcomes_and_changes_nothing() {
+        let settings = Settings {
+            method: Method::Pso,
+            budget: 12,
+            ..Settings::default()
+        };
+        let p = Square(AtomicUsize::new(0));
+        let full = Runner::new(&p, &settings).expect("valid").run().expect("runs");
+        let n = full.evaluations;
+        assert!(n > 5, "{n} evaluations");
+        assert_eq!(p.0.load(Ordering::SeqCst), n);
+        let recorded: Vec<_> = full.history[..5]
+            .iter()
+            .map(|r| (r.x.clone(), r.outcome.clone()))
+            .collect();
+        let q = Square(AtomicUsize::new(0));
+        let resumed = Runner::new(&q, &settings)
+            .expect("valid")
+            .replay(recorded)
+            .run()
+            .expect("runs");
+        assert_eq!(q.0.load(Ordering::SeqCst), n - 5, "only the rest is evaluated");
+        assert_eq!(resumed.reused, 5);
+        assert_eq!(resumed.history, full.history);
+        assert_eq!(resumed.best, full.best);
+        assert_eq!(resumed.stop_reason, full.stop_reason);
+    }
+
+    /// After a stop, the points of a batch not started yet are left out.
+    #[test]
+    fn a_stop_leaves_out_the_rest_of_the_batch() {
+        let p = Square(AtomicUsize::new(0));
+        let settings = Settings {
+            budget: 10,
+            ..Settings::default()
+        };
+        let stop = |_: &Record| ControlFlow::Break(());
+        let runner = Runner::new(&p, &settings).expect("valid").observe(&stop);
+        let xs: Vec<Vec<f64>> = (0..5).map(|i| vec![-0.1 * i as f64]).collect();
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(1)
+            .build()
+            .expect("pool");
+        let idx = pool.install(|| runner.evaluate_batch(&xs));
+        assert_eq!(p.0.load(Ordering::SeqCst), 1, "one in flight, then stop");
+        assert_eq!(idx.iter().filter(|i| i.is_some()).count(), 1, "{idx:?}");
+        assert!(runner.exhausted());
+        let r = runner.into_result(StopReason::Budget);
+        assert_eq!(r.stop_reason, StopReason::Interrupted);
+        assert_eq!(r.history.len(), 1);
     }
 }

@@ -151,10 +151,10 @@ pub fn point_result(
     }
 }
 
-/// Run the points of `shard` of `grid` on `threads` worker threads:
-/// `point` computes one, `on_point` receives each as it completes (in
-/// completion order); the first error of `on_point` stops the run and is
-/// returned.
+/// Run the points of `shard` of `grid` on `threads` worker threads,
+/// leaving out those `skip` says are done: `point` computes one,
+/// `on_point` receives each as it completes (in completion order); the
+/// first error of `on_point` stops the run and is returned.
 ///
 /// Each task is a run of neighbouring points along x, computed in order
 /// by one thread ([`Grid::tasks`]): the place to start a point from its
@@ -163,6 +163,7 @@ pub fn run_points<E: Send>(
     grid: &Grid,
     shard: Shard,
     threads: usize,
+    skip: &(dyn Fn(usize) -> bool + Sync),
     point: &(dyn Fn(usize) -> PointResult + Sync),
     on_point: &(dyn Fn(PointResult) -> Result<(), E> + Sync),
 ) -> Result<Result<(), E>, ThreadsError> {
@@ -177,6 +178,7 @@ pub fn run_points<E: Send>(
     Ok(pool.install(|| {
         tasks.into_par_iter().try_for_each(|task| {
             task.into_iter()
+                .filter(|&index| !skip(index))
                 .try_for_each(|index| on_point(point(index)))
         })
     }))

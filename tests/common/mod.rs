@@ -42,3 +42,13 @@ pub fn problem_path(name: &str) -> String {
 pub fn benchmark_text() -> String {
     std::fs::read_to_string(problem_path("hawkmoth_benchmark.toml")).expect("benchmark file")
 }
+
+/// A small two-lift PSO front; append the budget.
+pub const SMALL_FRONT: [&str; 6] = [
+    "front",
+    "--min-lift",
+    "0.015..0.02:2",
+    "--method",
+    "pso",
+    "--budget",
+];
