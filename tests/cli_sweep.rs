@@ -286,13 +286,19 @@ fn merged_shards_equal_the_unsharded_sweep() {
     args.extend(["--out", merged.to_str().unwrap()]);
     let run = run_ok(&args);
     assert!(run.stdout.contains("merge: 4 shards"), "{}", run.stdout);
-    for file in ["sweep.csv", "sweep.json"] {
-        assert_eq!(
-            fs::read(merged.join(file)).unwrap(),
-            fs::read(whole.join(file)).unwrap(),
-            "{file}"
-        );
-    }
+    assert_eq!(
+        fs::read(merged.join("sweep.csv")).unwrap(),
+        fs::read(whole.join("sweep.csv")).unwrap(),
+    );
+    // The descriptors agree on all but the thread count, which a merged
+    // sweep (whose shards may have used different ones) leaves out.
+    let json = |d: &std::path::Path| -> serde_json::Value {
+        serde_json::from_str(&fs::read_to_string(d.join("sweep.json")).unwrap()).unwrap()
+    };
+    let mut expected = json(&whole);
+    assert!(expected["threads"].is_u64(), "the whole sweep's threads");
+    expected.as_object_mut().unwrap().remove("threads");
+    assert_eq!(json(&merged), expected, "sweep.json");
     assert_eq!(csv_rows(&merged.join("sweep.csv")).1.len(), 6);
     for q in PLOTTED {
         assert_eq!(png_size(&merged.join(format!("map_{q}.png"))), (900, 680));

@@ -8,7 +8,7 @@ use plotters::prelude::*;
 use serde::Serialize;
 
 use super::format::{qty, variable};
-use super::output::OutputError;
+use super::output::{write_csv_atomic, OutputError};
 use super::plot::{chart, draw_legend, ensure_font, mesh, tick_decimals, SERIES};
 use crate::design::DesignVariable;
 use crate::params::ThoraxModel;
@@ -48,8 +48,6 @@ pub fn write_front_csv(
     columns: &[DesignVariable],
     rows: &[FrontRow],
 ) -> Result<(), OutputError> {
-    let err = |e: csv::Error| OutputError::write(path, e);
-    let mut w = csv::Writer::from_path(path).map_err(err)?;
     let mut header = vec!["thorax", "min_lift_n"];
     header.extend(columns.iter().map(|v| v.key()));
     header.extend([
@@ -60,7 +58,7 @@ pub fn write_front_csv(
         "feasible",
         "design_from_min_lift_n",
     ]);
-    w.write_record(&header).map_err(err)?;
+    let mut records = vec![header.into_iter().map(String::from).collect::<Vec<_>>()];
     let opt = |v: Option<f64>| v.map_or(String::new(), |v| v.to_string());
     for r in rows {
         let mut rec = vec![thorax_name(r.thorax).to_string(), r.min_lift_n.to_string()];
@@ -77,9 +75,9 @@ pub fn write_front_csv(
             r.feasible.to_string(),
             r.design_from_min_lift_n.to_string(),
         ]);
-        w.write_record(&rec).map_err(err)?;
+        records.push(rec);
     }
-    w.flush().map_err(|e| OutputError::write(path, e))
+    write_csv_atomic(path, records)
 }
 
 /// The text table of the front.

@@ -4,7 +4,7 @@ use std::fs::File;
 use std::path::{Path, PathBuf};
 use std::sync::Mutex;
 
-use super::output::OutputError;
+use super::output::{write_csv_atomic, OutputError};
 use crate::design::WingDesign;
 use crate::optimize::Evaluation;
 use crate::optimize::OptResult;
@@ -107,20 +107,17 @@ impl<'a> HistoryLog<'a> {
     }
 }
 
-/// Write `history.csv` of `run` to `path`.
+/// Write `history.csv` of `run` to `path` (atomically: a kill leaves the
+/// old file or the new one).
 pub fn write_history_csv(
     path: &Path,
     design: &WingDesign,
     run: &OptResult,
 ) -> Result<(), OutputError> {
-    let mut w = csv::Writer::from_path(path).map_err(|e| OutputError::write(path, e))?;
-    w.write_record(history_header(design))
-        .map_err(|e| OutputError::write(path, e))?;
-    for row in history_rows(design, run) {
-        w.write_record(row)
-            .map_err(|e| OutputError::write(path, e))?;
-    }
-    w.flush().map_err(|e| OutputError::write(path, e))
+    write_csv_atomic(
+        path,
+        std::iter::once(history_header(design)).chain(history_rows(design, run)),
+    )
 }
 
 #[cfg(test)]

@@ -85,6 +85,26 @@ pub fn write_text(path: &Path, text: &str) -> Result<(), OutputError> {
     std::fs::rename(&tmp, path).map_err(|e| OutputError::write(path, e))
 }
 
+/// Write CSV `records` (the header first) to `path` atomically, as
+/// [`write_text`] does.
+pub fn write_csv_atomic<R, T>(
+    path: &Path,
+    records: impl IntoIterator<Item = R>,
+) -> Result<(), OutputError>
+where
+    R: IntoIterator<Item = T>,
+    T: AsRef<[u8]>,
+{
+    let encode = |e: &dyn std::fmt::Display| OutputError::write(path, e);
+    let mut w = csv::Writer::from_writer(Vec::new());
+    for r in records {
+        w.write_record(r).map_err(|e| encode(&e))?;
+    }
+    let bytes = w.into_inner().map_err(|e| encode(&e))?;
+    let text = String::from_utf8(bytes).map_err(|e| encode(&e))?;
+    write_text(path, &text)
+}
+
 /// The CSV columns of a [`TimeSeries`], in file order.
 pub fn timeseries_columns(ts: &TimeSeries) -> [(&'static str, &[f64]); 17] {
     [

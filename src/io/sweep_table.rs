@@ -19,7 +19,7 @@ use csv::StringRecord;
 use serde_json::{Map, Value};
 
 use super::journal::{complete_lines, read_if_present};
-use super::output::{write_text, OutputError};
+use super::output::{write_csv_atomic, OutputError};
 use crate::study::{Axis, PointResult, QUANTITIES};
 
 /// The columns of `sweep.csv` for `axes`.
@@ -94,15 +94,8 @@ impl SweepTable {
 
     /// Write the table to `path` through a temporary file renamed over it.
     pub fn write_atomic(&self, path: &Path) -> Result<(), OutputError> {
-        let mut w = csv::Writer::from_writer(Vec::new());
-        let encode = |e: &dyn std::fmt::Display| OutputError::write(path, e);
-        w.write_record(&self.header).map_err(|e| encode(&e))?;
-        for r in &self.rows {
-            w.write_record(r).map_err(|e| encode(&e))?;
-        }
-        let bytes = w.into_inner().map_err(|e| encode(&e))?;
-        let text = String::from_utf8(bytes).map_err(|e| encode(&e))?;
-        write_text(path, &text)
+        let header = StringRecord::from(self.header.clone());
+        write_csv_atomic(path, std::iter::once(&header).chain(&self.rows))
     }
 
     /// Read `sweep.csv` (any row order).
