@@ -140,6 +140,10 @@ struct Line {
     failure: Option<String>,
     /// The simulation result (without its final cycle) as TOML.
     result: Option<String>,
+    /// A result was there but could not be encoded: not replayed (the
+    /// point is simulated again on resume).
+    #[serde(default)]
+    lost: bool,
 }
 
 type Recorded = (Result<Evaluation, String>, Option<SimResult>);
@@ -155,20 +159,23 @@ fn floats(b: &[u64]) -> Vec<f64> {
 impl Line {
     fn new(run: &str, record: &Record, result: Option<&SimResult>) -> Line {
         let ok = record.outcome.as_ref().ok();
+        let encoded = result.map(toml::to_string);
         Line {
             run: run.to_string(),
             x: bits(&record.x),
             objective: ok.map(|e| e.objective.to_bits()),
             constraints: ok.map(|e| bits(&e.constraints)).unwrap_or_default(),
             failure: record.outcome.as_ref().err().cloned(),
-            // A result TOML cannot hold is left out (the point is then
-            // simulated again on resume).
-            result: result.and_then(|r| toml::to_string(r).ok()),
+            result: encoded.clone().and_then(Result::ok),
+            lost: encoded.is_some_and(|e| e.is_err()),
         }
     }
 
     /// The recorded evaluation, if the line is whole and consistent.
     fn decode(&self) -> Option<Recorded> {
+        if self.lost {
+            return None;
+        }
         let outcome = match (&self.objective, &self.failure) {
             (Some(f), None) => Ok(Evaluation {
                 objective: f64::from_bits(*f),
@@ -376,6 +383,20 @@ mod tests {
         drop(Journal::open(&dir, false).unwrap());
         assert_eq!(std::fs::read_to_string(dir.join(JOURNAL)).unwrap(), "");
         std::fs::remove_dir_all(&dir).ok();
+    }
+
+    /// A line whose result could not be encoded is not replayed.
+    #[test]
+    fn lost_results_are_not_replayed() {
+        let rec = Record {
+            x: vec![0.5],
+            outcome: Err("failed".to_string()),
+        };
+        let mut line = Line::new("", &rec, None);
+        assert!(!line.lost);
+        assert!(line.decode().is_some());
+        line.lost = true;
+        assert!(line.decode().is_none());
     }
 
     #[test]
