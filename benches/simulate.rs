@@ -116,6 +116,17 @@ fn floquet(c: &mut Criterion) {
             .t
         })
     });
+    // The kernels one step is made of, at the orbit's cycle start.
+    let (d, wdd) = (m.driver(0.0), w * 0.0 + wd * 1.0);
+    g.bench_function("kernel_residual", |b| {
+        b.iter(|| m.forces(&d, &w, &wd, &wdd).residual[1])
+    });
+    g.bench_function("kernel_tangent", |b| {
+        b.iter(|| m.tangent(&w, &wd, &wdd).f_w[(1, 1)])
+    });
+    g.bench_function("kernel_step_matrix", |b| {
+        b.iter(|| m.step_matrix((&w, &wd, &wdd), nm.coefficients())[(1, 1)])
+    });
     g.bench_function("cycle_plain", |b| {
         b.iter(|| {
             flapopt::integrate::cycle::march(
