@@ -156,6 +156,11 @@ pub struct Numerics {
     /// Periodic-state solver.
     #[serde(default = "default_acceleration")]
     pub acceleration: Acceleration,
+    /// Report a result that fails one of its self-checks (energy balance,
+    /// finite values, range of validity) flagged `suspect` instead of as an
+    /// error.
+    #[serde(default)]
+    pub allow_suspect: bool,
 }
 
 fn default_quadrature_points() -> usize {
@@ -174,6 +179,7 @@ impl Default for Numerics {
             periodic_tol: 1e-7,
             quadrature_points: default_quadrature_points(),
             acceleration: default_acceleration(),
+            allow_suspect: false,
         }
     }
 }
@@ -230,7 +236,56 @@ fn at_least(field: &str, v: usize, min: usize, max: usize) -> Result<(), ParamEr
     }
 }
 
+/// Fewest Newmark steps per cycle (the drive's first harmonics resolved).
+pub const MIN_STEPS_PER_CYCLE: usize = 20;
+/// Most Newmark steps per cycle: the stored final cycle of the 4× retry
+/// stays near 150 MB.
+pub const MAX_STEPS_PER_CYCLE: usize = 100_000;
+/// Bytes stored per step of the final cycle: the state (t, w, ẇ, ẅ: 22
+/// numbers) plus the 17 recorded histories, 8 bytes each (measured by
+/// `size_of` in `tests/validation.rs`).
+pub const STORED_BYTES_PER_STEP: usize = 8 * (22 + 17);
+/// Speed of sound in air at 20 °C (m/s).
+pub const SPEED_OF_SOUND_M_S: f64 = 343.0;
+/// Highest tip Mach number: the quasi-steady aerodynamics of MODEL.md §4 is
+/// incompressible, and 0.3 is the usual limit of incompressible flow
+/// (density changes below ~5 %).
+pub const MAX_TIP_MACH: f64 = 0.3;
+
+impl Drive {
+    /// Peak driver rate max |φ̇| (rad/s): 2πf φ_m for the harmonic drive,
+    /// 2πf φ_m K / arcsin K (at mid-stroke) for the smoothed triangle.
+    pub fn peak_rate(&self) -> f64 {
+        let base = 2.0 * std::f64::consts::PI * self.frequency_hz * self.amplitude_deg.to_radians();
+        match self.waveform {
+            Waveform::Harmonic => base,
+            Waveform::SmoothedTriangle => base * self.triangle_k / self.triangle_k.asin(),
+        }
+    }
+}
+
 impl Params {
+    /// The driver's peak tip speed (r_0 + R) max|φ̇| must stay below
+    /// Mach [`MAX_TIP_MACH`].
+    fn check_tip_speed(&self) -> Result<(), ParamError> {
+        let radius = self.wing.root_offset_m + self.wing.span_m;
+        let speed = self.drive.peak_rate() * radius;
+        let limit = MAX_TIP_MACH * SPEED_OF_SOUND_M_S;
+        if speed <= limit {
+            return Ok(());
+        }
+        let f_max = self.drive.frequency_hz * limit / speed;
+        Err(ParamError::new(
+            "drive.frequency_hz",
+            self.drive.frequency_hz,
+            &format!(
+                "must be <= {f_max:.4} Hz at this amplitude and span: the driver's peak tip \
+                 speed would be {speed:.3e} m/s, above Mach {MAX_TIP_MACH} ({limit:.0} m/s), where \
+                 the incompressible quasi-steady aerodynamics (MODEL.md §4) no longer holds"
+            ),
+        ))
+    }
+
     /// Check every field against its allowed range.
     pub fn validate(&self) -> Result<(), ParamError> {
         let w = &self.wing;
@@ -276,14 +331,21 @@ impl Params {
             ));
         }
         non_negative("air.density_kg_m3", self.air.density_kg_m3)?;
+        self.check_tip_speed()?;
         let n = &self.numerics;
         at_least("numerics.strips", n.strips, 4, 100_000)?;
-        at_least(
-            "numerics.steps_per_cycle",
-            n.steps_per_cycle,
-            20,
-            10_000_000,
-        )?;
+        if !(MIN_STEPS_PER_CYCLE..=MAX_STEPS_PER_CYCLE).contains(&n.steps_per_cycle) {
+            return Err(ParamError::new(
+                "numerics.steps_per_cycle",
+                n.steps_per_cycle,
+                &format!(
+                    "must be an integer in [{MIN_STEPS_PER_CYCLE}, {MAX_STEPS_PER_CYCLE}] (the final \
+                     cycle is stored, ~{STORED_BYTES_PER_STEP} bytes a step, and a failed step is \
+                     retried at 4x the steps: {MAX_STEPS_PER_CYCLE} caps that at ~{} MB)",
+                    4 * MAX_STEPS_PER_CYCLE * STORED_BYTES_PER_STEP / 1_000_000
+                ),
+            ));
+        }
         at_least("numerics.max_cycles", n.max_cycles, 1, 1_000_000)?;
         at_least("numerics.quadrature_points", n.quadrature_points, 2, 64)?;
         if !(n.periodic_tol.is_finite() && n.periodic_tol > 0.0 && n.periodic_tol < 1.0) {
@@ -294,5 +356,34 @@ impl Params {
             ));
         }
         Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::physics::drive::Drive as Waveforms;
+
+    /// The analytic peak rate is the sampled maximum of the drive's φ̇.
+    #[test]
+    fn peak_rate_is_the_largest_driver_rate() {
+        for waveform in [Waveform::Harmonic, Waveform::SmoothedTriangle] {
+            let d = Drive {
+                frequency_hz: 25.0,
+                amplitude_deg: 60.0,
+                waveform,
+                triangle_k: 0.9,
+            };
+            let w = Waveforms {
+                amplitude: d.amplitude_deg.to_radians(),
+                frequency: d.frequency_hz,
+                waveform,
+                k: d.triangle_k,
+            };
+            let sampled = (0..10_000)
+                .map(|i| w.state(i as f64 / 10_000.0 / d.frequency_hz).1.abs())
+                .fold(0.0, f64::max);
+            assert!((sampled / d.peak_rate() - 1.0).abs() < 1e-9, "{waveform:?}");
+        }
     }
 }

@@ -181,18 +181,95 @@ fn override_reaches_the_field_it_names() {
     );
 }
 
+/// A step that fails at every refinement reports the last attempt (the
+/// finest, 4× the steps), where it failed and every attempt tried.
 #[test]
-fn simulation_failure_is_one_line() {
-    // One cycle is too few for a periodic state.
-    let run = flapopt(&["simulate", "--set", "numerics.max_cycles=1"]);
-    if !run.success {
-        assert_eq!(run.stderr.lines().count(), 1, "{}", run.stderr);
+fn failed_step_reports_the_last_retry() {
+    let run = flapopt(&["simulate", "--set", "numerics.steps_per_cycle=50"]);
+    assert_eq!(run.code, Some(1), "{}", run.stderr);
+    assert_eq!(run.stderr.lines().count(), 1, "{}", run.stderr);
+    for needle in [
+        "error: simulation failed: Newton-Raphson failed at cycle 1, step ",
+        " of 200 (t = ",
+        "steps per cycle tried: 50, 100, 200)",
+    ] {
         assert!(
-            run.stderr.starts_with("error: simulation failed: "),
-            "{}",
+            run.stderr.contains(needle),
+            "`{needle}` not in {}",
             run.stderr
         );
     }
+}
+
+/// Unaffordable or meaningless inputs are refused with the reason.
+#[test]
+fn unaffordable_and_unresolvable_inputs_are_refused() {
+    assert_error(
+        &["simulate", "--set", "numerics.steps_per_cycle=10000000"],
+        &[
+            "numerics.steps_per_cycle = 10000000",
+            "[20, 100000]",
+            "124 MB",
+        ],
+    );
+    // The case: 1e9 Hz exited 0 with a steady state creating energy.
+    assert_error(
+        &["simulate", "--set", "drive.frequency_hz=1e9"],
+        &[
+            "drive.frequency_hz = 1000000000",
+            "must be <= 260.6487 Hz",
+            "3.948e8 m/s, above Mach 0.3 (103 m/s)",
+        ],
+    );
+}
+
+/// Below the tip-speed limit the 1e9 Hz drive (amplitude 1e-7°) still
+/// fails its energy balance: a run failure naming the check, unless
+/// `numerics.allow_suspect` asks for the result flagged `suspect`.
+#[test]
+fn result_failing_a_check_is_an_error_or_suspect() {
+    let sets = [
+        "--set",
+        "drive.frequency_hz=1e9",
+        "--set",
+        "drive.amplitude_deg=1e-7",
+    ];
+    let run = flapopt(&[&["simulate"][..], &sets].concat());
+    assert_eq!(run.code, Some(1), "{}", run.stderr);
+    assert_eq!(run.stderr.lines().count(), 1, "{}", run.stderr);
+    assert!(
+        run.stderr.starts_with(
+            "error: simulation failed: result rejected: energy_balance check failed: |P̄ - D̄| / D̄ = "
+        ) && run.stderr.contains("exceeds 2.47e-4 (= 1·(2π/N)², N = 400 steps per cycle)"),
+        "{}",
+        run.stderr
+    );
+    let json = [
+        &[
+            "simulate",
+            "--format",
+            "json",
+            "--set",
+            "numerics.allow_suspect=true",
+        ][..],
+        &sets,
+    ]
+    .concat();
+    let run = flapopt(&json);
+    assert_eq!(run.code, Some(0), "{}", run.stderr);
+    let v: serde_json::Value = serde_json::from_str(&run.stdout).expect("json");
+    assert_eq!(
+        v["suspect"].as_array().map(Vec::len),
+        Some(1),
+        "{}",
+        run.stdout
+    );
+    assert_eq!(v["suspect"][0]["check"], "energy_balance");
+    assert!(v["suspect"][0]["value"].as_f64().is_some_and(|x| x > 1.0));
+    assert_eq!(
+        v["suspect"][0]["limit"].as_f64(),
+        Some(flapopt::simulate::checks::balance_tolerance(400))
+    );
 }
 
 #[test]

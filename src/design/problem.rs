@@ -40,6 +40,10 @@ pub enum EvalError {
     Simulation(#[from] SimError),
     #[error("no periodic state after {cycles} cycles")]
     NotPeriodic { cycles: usize },
+    /// A result that failed a self-check (let through by
+    /// `numerics.allow_suspect`): never a usable design point.
+    #[error("suspect result: {0}")]
+    Suspect(String),
     #[error("mean power {power:e} W is not positive: PL undefined")]
     PowerNotPositive { power: f64 },
     #[error("non-finite lift per power (lift {lift:e} N)")]
@@ -374,6 +378,9 @@ impl WingDesign {
     pub fn assess(&self, r: &SimResult) -> Result<Evaluation, EvalError> {
         if !r.converged {
             return Err(EvalError::NotPeriodic { cycles: r.cycles });
+        }
+        if let Some(v) = r.suspect.first() {
+            return Err(EvalError::Suspect(v.to_string()));
         }
         let power = self.power_of(r);
         if !(power.is_finite() && power > 0.0) {

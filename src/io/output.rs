@@ -9,7 +9,7 @@ use serde::Serialize;
 use super::format::{deg, qty};
 
 use crate::params::Params;
-use crate::simulate::{SimResult, TimeSeries};
+use crate::simulate::SimResult;
 
 /// The crate version written into every report.
 pub const VERSION: &str = env!("CARGO_PKG_VERSION");
@@ -85,28 +85,7 @@ pub fn write_text(path: &Path, text: &str) -> Result<(), OutputError> {
     std::fs::rename(&tmp, path).map_err(|e| OutputError::write(path, e))
 }
 
-/// The CSV columns of a [`TimeSeries`], in file order.
-pub fn timeseries_columns(ts: &TimeSeries) -> [(&'static str, &[f64]); 17] {
-    [
-        ("t_s", &ts.t_s),
-        ("phi_rad", &ts.phi),
-        ("phi_w_rad", &ts.phi_w),
-        ("alpha_rad", &ts.alpha),
-        ("tip_twist_rad", &ts.tip_twist),
-        ("tip_bending_rad", &ts.tip_bending),
-        ("u_m", &ts.u_m),
-        ("lift_n", &ts.lift_n),
-        ("lift_translational_n", &ts.lift_translational_n),
-        ("lift_rotational_n", &ts.lift_rotational_n),
-        ("lift_coupling_n", &ts.lift_coupling_n),
-        ("lift_added_mass_n", &ts.lift_added_mass_n),
-        ("power_w", &ts.power_w),
-        ("power_inertial_w", &ts.power_inertial_w),
-        ("power_aero_w", &ts.power_aero_w),
-        ("power_elastic_w", &ts.power_elastic_w),
-        ("driver_torque_nm", &ts.driver_torque_nm),
-    ]
-}
+pub use crate::simulate::timeseries_columns;
 
 /// Write named columns as CSV (a header row, then one row per index).
 pub fn write_columns_csv(path: &Path, columns: &[(&str, &[f64])]) -> Result<(), OutputError> {
@@ -191,6 +170,9 @@ pub fn simulate_text(origin: &str, r: &SimResult) -> String {
         r.status.periodic_tol,
         r.status.solver
     );
+    for v in &r.suspect {
+        let _ = writeln!(t, "  SUSPECT                   {v}");
+    }
     let st = &r.stability;
     let _ = writeln!(
         t,
@@ -211,7 +193,7 @@ pub fn simulate_text(origin: &str, r: &SimResult) -> String {
 pub(crate) mod tests {
     use super::*;
     use crate::params::Acceleration;
-    use crate::simulate::{Amplitudes, PeriodicState, Stability, Stats, Status};
+    use crate::simulate::{Amplitudes, PeriodicState, Stability, Stats, Status, TimeSeries};
 
     /// A made-up result with a short final cycle.
     pub(crate) fn sample_result() -> SimResult {
@@ -254,6 +236,7 @@ pub(crate) mod tests {
                 steps: 4800,
                 ..Stats::default()
             },
+            suspect: Vec::new(),
             final_cycle: TimeSeries {
                 t_s: col(0.01),
                 phi: col(1.0),

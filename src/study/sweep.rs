@@ -143,7 +143,11 @@ pub fn point_result(
 ) -> PointResult {
     let outcome = params
         .and_then(|p| simulate(&p).map_err(|e| e.to_string()))
-        .map(|r| QUANTITIES.iter().map(|q| (q.get)(&r)).collect());
+        .and_then(|r| match r.suspect.first() {
+            // A suspect result (numerics.allow_suspect) is a failed point.
+            Some(v) => Err(format!("suspect result: {v}")),
+            None => Ok(QUANTITIES.iter().map(|q| (q.get)(&r)).collect()),
+        });
     PointResult {
         index,
         coordinates,

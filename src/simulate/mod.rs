@@ -4,6 +4,9 @@
 
 use serde::Serialize;
 
+pub mod checks;
+pub use checks::Violation;
+
 use crate::integrate::cycle::CycleError;
 use crate::integrate::floquet::analyse;
 use crate::integrate::newmark::StepError;
@@ -76,8 +79,41 @@ pub struct SimResult {
     /// Phase lag of φ_w behind φ, first harmonic (degrees).
     pub phase_lag_deg: f64,
     pub stats: Stats,
+    /// The self-checks this result failed ([`checks`]); empty unless
+    /// `numerics.allow_suspect` let a failing result through.
+    pub suspect: Vec<Violation>,
     #[serde(skip)]
     pub final_cycle: TimeSeries,
+}
+
+/// Where in the run a step failed: the cycle, the step within it and the
+/// steps per cycle of the attempt (the last of the retries,
+/// [`simulate_model`]).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Place {
+    /// Cycle (1-based, counted from the start of the search).
+    pub cycle: usize,
+    /// Step within the cycle (1-based), at t = step/steps · T.
+    pub step: usize,
+    /// Steps per cycle of the attempt.
+    pub steps_per_cycle: usize,
+    /// Steps per cycle of every attempt, in order.
+    pub attempts: Vec<usize>,
+}
+
+impl std::fmt::Display for Place {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let tried: Vec<String> = self.attempts.iter().map(usize::to_string).collect();
+        write!(
+            f,
+            "cycle {}, step {} of {} (t = {:.4} T; steps per cycle tried: {})",
+            self.cycle,
+            self.step,
+            self.steps_per_cycle,
+            self.step as f64 / self.steps_per_cycle as f64,
+            tried.join(", ")
+        )
+    }
 }
 
 /// Why a simulation produced no result.
@@ -86,34 +122,57 @@ pub struct SimResult {
 pub enum SimError {
     #[error("invalid parameter: {0}")]
     Param(#[from] ParamError),
-    #[error("simulation diverged: non-finite state at cycle {cycle}, step {step}")]
-    NonFinite { cycle: usize, step: usize },
-    #[error("Newton-Raphson failed at cycle {cycle}, step {step}: residual {residual:.3e} after {iterations} iterations")]
+    #[error("simulation diverged: non-finite state at {at}")]
+    NonFinite { at: Place },
+    #[error("Newton-Raphson failed at {at}: scaled correction {residual:.3e} after {iterations} iterations")]
     NewtonFailed {
-        cycle: usize,
-        step: usize,
+        at: Place,
         iterations: usize,
         residual: f64,
     },
-    #[error("no periodic state within {cycles} cycles (cycle-start mismatch {residual:.3e}, tolerance {tol:.1e})")]
+    #[error("no periodic state within {cycles} cycles at {steps_per_cycle} steps per cycle (cycle-start mismatch {residual:.3e}, tolerance {tol:.1e})")]
     NotPeriodic {
         cycles: usize,
+        steps_per_cycle: usize,
         residual: f64,
         tol: f64,
     },
+    /// The result failed a self-check ([`checks`]); set
+    /// `numerics.allow_suspect = true` to get it flagged `suspect` instead.
+    #[error("result rejected: {}", join(failed))]
+    Invariant { failed: Vec<Violation> },
+}
+
+fn join(failed: &[Violation]) -> String {
+    let parts: Vec<String> = failed.iter().map(ToString::to_string).collect();
+    parts.join("; ")
 }
 
 /// Simulate `params` to periodic steady state and return the cycle means.
 pub fn simulate(params: &Params) -> Result<SimResult, SimError> {
     let model = Model::new(params)?;
-    simulate_model(&model, &settings(params))
+    judged(simulate_model(&model, &settings(params))?, params)
 }
 
 /// [`simulate`] starting the periodic search from `start` (e.g. the
 /// `periodic_state` of a neighbouring design's result) instead of rest.
 pub fn simulate_from(params: &Params, start: &PeriodicState) -> Result<SimResult, SimError> {
     let model = Model::new(params)?;
-    simulate_model_from(&model, &settings(params), Some(start))
+    judged(simulate_model_from(&model, &settings(params), Some(start))?, params)
+}
+
+/// `r` after its self-checks: an error naming the failed checks, or (with
+/// `numerics.allow_suspect`) `r` with them in [`SimResult::suspect`].
+pub fn judged(mut r: SimResult, params: &Params) -> Result<SimResult, SimError> {
+    let failed = checks::violations(&r, params.air.density_kg_m3 > 0.0);
+    if failed.is_empty() {
+        Ok(r)
+    } else if params.numerics.allow_suspect {
+        r.suspect = failed;
+        Ok(r)
+    } else {
+        Err(SimError::Invariant { failed })
+    }
 }
 
 /// The periodic-search settings of `params.numerics`.
@@ -144,8 +203,9 @@ pub fn simulate_model_from(
 ) -> Result<SimResult, SimError> {
     let start = start.map(|s| (DofVec::from(s.w), DofVec::from(s.wd)));
     let mut attempt = *set;
-    let mut failure = None;
-    for _ in 0..=MAX_REFINEMENTS {
+    let mut attempts = Vec::new();
+    loop {
+        attempts.push(attempt.steps_per_cycle);
         match steady_state_from(model, &attempt, start.as_ref()) {
             Ok(mut p) => {
                 p.stats.steps_per_cycle = attempt.steps_per_cycle;
@@ -176,42 +236,65 @@ pub fn simulate_model_from(
             Err(PeriodicError::NotPeriodic { cycles, residual }) => {
                 return Err(SimError::NotPeriodic {
                     cycles,
+                    steps_per_cycle: attempt.steps_per_cycle,
                     residual,
                     tol: set.tol,
                 })
             }
             Err(PeriodicError::Step { cycle, error }) => {
-                failure.get_or_insert(step_error(cycle, error));
+                if attempts.len() > MAX_REFINEMENTS {
+                    let at = Place {
+                        cycle,
+                        step: error.step,
+                        steps_per_cycle: attempt.steps_per_cycle,
+                        attempts,
+                    };
+                    return Err(step_error(at, error));
+                }
                 attempt.steps_per_cycle *= 2;
             }
         }
     }
-    Err(failure.unwrap_or(SimError::NotPeriodic {
-        cycles: 0,
-        residual: f64::NAN,
-        tol: set.tol,
-    }))
 }
 
 /// Refinements (doublings of the steps per cycle) tried after a failed step.
 const MAX_REFINEMENTS: usize = 2;
 
-fn step_error(cycle: usize, e: CycleError) -> SimError {
+fn step_error(at: Place, e: CycleError) -> SimError {
     match e.error {
-        StepError::NonFinite => SimError::NonFinite {
-            cycle,
-            step: e.step,
-        },
+        StepError::NonFinite => SimError::NonFinite { at },
         StepError::NoConvergence {
             iterations,
             correction,
         } => SimError::NewtonFailed {
-            cycle,
-            step: e.step,
+            at,
             iterations,
             residual: correction,
         },
     }
+}
+
+/// The CSV columns of a [`TimeSeries`], in file order.
+pub fn timeseries_columns(ts: &TimeSeries) -> [(&'static str, &[f64]); 17] {
+    [
+        ("t_s", &ts.t_s),
+        ("phi_rad", &ts.phi),
+        ("phi_w_rad", &ts.phi_w),
+        ("alpha_rad", &ts.alpha),
+        ("tip_twist_rad", &ts.tip_twist),
+        ("tip_bending_rad", &ts.tip_bending),
+        ("u_m", &ts.u_m),
+        ("lift_n", &ts.lift_n),
+        ("lift_translational_n", &ts.lift_translational_n),
+        ("lift_rotational_n", &ts.lift_rotational_n),
+        ("lift_coupling_n", &ts.lift_coupling_n),
+        ("lift_added_mass_n", &ts.lift_added_mass_n),
+        ("power_w", &ts.power_w),
+        ("power_inertial_w", &ts.power_inertial_w),
+        ("power_aero_w", &ts.power_aero_w),
+        ("power_elastic_w", &ts.power_elastic_w),
+        ("driver_torque_nm", &ts.driver_torque_nm),
+    ]
 }
 
 /// Mean of a series.
@@ -268,6 +351,7 @@ fn reduce(series: TimeSeries, stats: Stats, frequency: f64, status: Status) -> S
         },
         phase_lag_deg: lag,
         stats,
+        suspect: Vec::new(),
         final_cycle: series,
     }
 }
