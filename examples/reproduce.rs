@@ -399,7 +399,12 @@ fn run_all(cases: &[Case]) -> Vec<Run> {
         .par_iter()
         .map(|c| {
             let f = c.params.drive.frequency_hz;
-            let outcome = flapopt::simulate(&c.params).map(|r| metrics(&r, f));
+            // The published cases are reproduced even where a result fails
+            // a self-check (the beetle bends 36°, beyond the plate model's
+            // 15°); such results carry their `suspect` checks.
+            let mut params = c.params.clone();
+            params.numerics.allow_suspect = true;
+            let outcome = flapopt::simulate(&params).map(|r| metrics(&r, f));
             let diagnostic = outcome
                 .is_err()
                 .then(|| diagnose(&c.params, DIAGNOSTIC_CYCLES));

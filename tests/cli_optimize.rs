@@ -100,11 +100,16 @@ fn out_dir_has_summary_history_and_plot() {
         evaluations + 1,
         "one row per evaluation"
     );
-    if let Some(i) = summary["best"]["index"].as_u64() {
-        let row = lines[i as usize + 1];
-        assert!(row.starts_with(&format!("{i},")), "{row}");
-        assert!(row.contains(",true,"), "best row is feasible: {row}");
-    }
+    // The reported point (best, or least violation when none is feasible)
+    // is its row of the history, feasible exactly when the run is.
+    let feasible = summary["feasible"] == true;
+    assert_eq!(summary["best"].is_null(), !feasible, "best iff feasible");
+    let key = if feasible { "best" } else { "least_violation" };
+    let i = summary[key]["index"].as_u64().expect("reported index");
+    let row = lines[i as usize + 1];
+    assert!(row.starts_with(&format!("{i},")), "{row}");
+    let flag = if feasible { ",true," } else { ",false," };
+    assert!(row.contains(flag), "{key} row feasible = {feasible}: {row}");
 
     let png = std::fs::read(out.join("convergence.png")).expect("convergence.png");
     assert!(png.starts_with(b"\x89PNG\r\n\x1a\n"), "PNG signature");

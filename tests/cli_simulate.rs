@@ -57,6 +57,15 @@ fn set_changes_the_run() {
         "json",
     ]);
     assert_eq!(v["problem"]["drive"]["amplitude_deg"], 45.0);
+    // The result is the library's at 45° (bit for bit) and not the default's.
+    let mut p = flapopt::Params::hawkmoth_benchmark();
+    p.drive.amplitude_deg = 45.0;
+    let lib = flapopt::simulate(&p).expect("simulates");
+    assert_eq!(v["mean_lift_n"].as_f64(), Some(lib.mean_lift_n));
+    assert_eq!(v["mean_power_w"].as_f64(), Some(lib.mean_power_w));
+    let default = flapopt::simulate(&flapopt::Params::hawkmoth_benchmark()).expect("simulates");
+    let ratio = lib.mean_lift_n / default.mean_lift_n;
+    assert!((0.3..0.8).contains(&ratio), "L̄(45°)/L̄(60°) = {ratio}");
 }
 
 #[test]
@@ -82,6 +91,6 @@ fn text_summary_and_out_dir() {
     assert!(header.starts_with("t_s,phi_rad,phi_w_rad,alpha_rad"));
     assert_eq!(header.split(',').count(), 17, "with driver_torque_nm");
     let rows: Vec<&str> = lines.collect();
-    assert!(rows.len() >= 2);
+    assert_eq!(rows.len(), 400, "one row per step of the final cycle");
     assert!(rows.iter().all(|r| r.split(',').count() == 17));
 }

@@ -1,4 +1,5 @@
-//! The optimizers on the wing design problem, against a dense grid.
+//! The optimizers on the wing design problem, against a dense grid:
+//! surrogate, hybrid and Nelder–Mead within 1 %, PSO within 2 %.
 //!
 //! Problem: the hawkmoth benchmark (`min_lift_n = 0.02`) over two variables,
 //! k_α (log, 1e-4..3e-3 N·m/rad) and the stroke amplitude (30..80°), with
@@ -141,8 +142,9 @@ fn print_landscape(points: &[Point]) {
     eprint!("{table}");
 }
 
-/// The method's best feasible PL with the file's budget.
-fn check(method: Method) {
+/// The method's best feasible PL with the file's budget, within `rel` of
+/// the grid's best.
+fn check(method: Method, rel: f64) {
     let (grid_pl, grid_x) = reference();
     let design = design();
     let settings = Settings {
@@ -163,18 +165,30 @@ fn check(method: Method) {
         best.x, r.evaluations, r.stop_reason
     );
     assert!(
-        pl >= (1.0 - REL) * grid_pl,
-        "{method}: PL {pl} < 0.99 · grid best {grid_pl} (at {grid_x:?}); optimizer at {:?}",
+        pl >= (1.0 - rel) * grid_pl,
+        "{method}: PL {pl} < (1 - {rel}) · grid best {grid_pl} (at {grid_x:?}); optimizer at {:?}",
         best.x
     );
 }
 
 #[test]
 fn surrogate_matches_the_grid() {
-    check(Method::Surrogate);
+    check(Method::Surrogate, REL);
 }
 
 #[test]
 fn hybrid_matches_the_grid() {
-    check(Method::Hybrid);
+    check(Method::Hybrid, REL);
+}
+
+#[test]
+fn nelder_mead_on_the_wing() {
+    check(Method::NelderMead, REL);
+}
+
+/// PSO's swarm of 15 gets 4 iterations from 60 evaluations: measured 1.55 %
+/// short of the grid's best (PL 0.20148 vs 0.20466), so 2 % here.
+#[test]
+fn pso_on_the_wing() {
+    check(Method::Pso, 0.02);
 }

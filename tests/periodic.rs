@@ -8,6 +8,10 @@ use flapopt::physics::{model::Model, DofVec};
 use flapopt::simulate::{simulate, SimResult, Stats};
 use flapopt::test_models::hawkmoth;
 
+/// Bound on the stiff compliant thorax's α amplitude against the rigid one
+/// (10× the measured 5.05e-4).
+const ALPHA_BOUND: f64 = 5e-3;
+
 fn rel(a: f64, b: f64) -> f64 {
     (a - b).abs() / b.abs()
 }
@@ -23,15 +27,16 @@ fn rigid() -> Params {
 }
 
 /// Over a periodic cycle kinetic and elastic energy return to their start,
-/// so the net mean driver power equals the mean aerodynamic dissipation.
+/// so the net mean driver power equals the mean aerodynamic dissipation:
+/// measured 1.43e-5 (compliant) and 7.38e-6 (rigid), asserted within 10×.
 #[test]
 fn mean_driver_power_equals_aerodynamic_dissipation() {
-    for p in [hawkmoth(), rigid()] {
+    for (p, bound) in [(hawkmoth(), 1.4e-4), (rigid(), 7e-5)] {
         let r = run(&p);
         let e = rel(r.mean_power_w, r.mean_aero_dissipation_w);
         eprintln!("{:?}: P̄ vs dissipation {e:.2e}", p.thorax.model);
         assert!(
-            e < 5e-3,
+            e < bound,
             "{:?}: P̄ {} vs D̄ {} ({e:.1e})",
             p.thorax.model,
             r.mean_power_w,
@@ -41,8 +46,9 @@ fn mean_driver_power_equals_aerodynamic_dissipation() {
     }
 }
 
-/// Doubling the steps per cycle, and doubling the strips, each moves L̄ and
-/// P̄ by less than 0.5 %.
+/// Doubling the steps per cycle moves L̄ and P̄ by 7.62e-5 and 2.19e-5,
+/// doubling the strips by 1.94e-5 and 5.64e-5 (measured); asserted within
+/// 10× of each.
 #[test]
 fn results_converge_in_steps_and_strips() {
     let base = run(&hawkmoth());
@@ -50,7 +56,10 @@ fn results_converge_in_steps_and_strips() {
     fine_t.numerics.steps_per_cycle *= 2;
     let mut fine_x = hawkmoth();
     fine_x.numerics.strips *= 2;
-    for (what, p) in [("steps", fine_t), ("strips", fine_x)] {
+    for (what, p, bound_l, bound_p) in [
+        ("steps", fine_t, 7.6e-4, 2.2e-4),
+        ("strips", fine_x, 1.9e-4, 5.6e-4),
+    ] {
         let r = run(&p);
         let (dl, dp) = (
             rel(r.mean_lift_n, base.mean_lift_n),
@@ -58,7 +67,7 @@ fn results_converge_in_steps_and_strips() {
         );
         eprintln!("doubling {what}: ΔL̄ {dl:.2e}, ΔP̄ {dp:.2e}");
         assert!(
-            dl < 5e-3 && dp < 5e-3,
+            dl < bound_l && dp < bound_p,
             "doubling {what}: ΔL̄ {dl:.2e}, ΔP̄ {dp:.2e}"
         );
     }
@@ -66,7 +75,8 @@ fn results_converge_in_steps_and_strips() {
 
 /// A compliant thorax 10³× stiffer than the wing's inertial stiffness
 /// I(2πf)² (I: the φ_w entry of ∂f/∂ẅ, plate plus added mass, at rest)
-/// reproduces the rigid thorax within 0.5 %.
+/// reproduces the rigid thorax: ΔL̄ 2.94e-5, ΔP̄ 2.74e-4, Δα amplitude
+/// 5.05e-4 (measured), asserted within 10×.
 #[test]
 fn stiff_compliant_thorax_approaches_rigid_limit() {
     let mut p = hawkmoth();
@@ -77,20 +87,23 @@ fn stiff_compliant_thorax_approaches_rigid_limit() {
     let stiff = run(&p);
     let r = run(&rigid());
     eprintln!(
-        "stiff compliant vs rigid: ΔL̄ {:.2e}, ΔP̄ {:.2e}",
+        "stiff compliant vs rigid: ΔL̄ {:.2e}, ΔP̄ {:.2e}, Δα amplitude {:.2e}, lag {:.3}°",
         rel(stiff.mean_lift_n, r.mean_lift_n),
-        rel(stiff.mean_power_w, r.mean_power_w)
+        rel(stiff.mean_power_w, r.mean_power_w),
+        rel(stiff.amplitude_deg.alpha, r.amplitude_deg.alpha),
+        stiff.phase_lag_deg
     );
-    for (name, a, b) in [
-        ("L̄", stiff.mean_lift_n, r.mean_lift_n),
-        ("P̄", stiff.mean_power_w, r.mean_power_w),
+    for (name, a, b, bound) in [
+        ("L̄", stiff.mean_lift_n, r.mean_lift_n, 2.9e-4),
+        ("P̄", stiff.mean_power_w, r.mean_power_w, 2.7e-3),
         (
             "α amplitude",
             stiff.amplitude_deg.alpha,
             r.amplitude_deg.alpha,
+            ALPHA_BOUND,
         ),
     ] {
-        assert!(rel(a, b) < 5e-3, "{name}: compliant {a} vs rigid {b}");
+        assert!(rel(a, b) < bound, "{name}: compliant {a} vs rigid {b}");
     }
     assert!(
         stiff.phase_lag_deg.abs() < 0.5,
@@ -128,6 +141,7 @@ fn half_cycle_symmetry_under_harmonic_drive() {
 /// in-plane ringing never lets plain marching meet the tolerance) and
 /// compare the last cycle's means. At 800 steps per cycle (as before the
 /// exact Jacobians, whose plain march at 400 failed within 40 cycles).
+/// Measured ΔL̄ 8.88e-6, ΔP̄ 5.44e-7; asserted within 10×.
 #[test]
 fn periodic_solver_does_not_move_the_means() {
     let mut p = hawkmoth();
@@ -160,12 +174,12 @@ fn periodic_solver_does_not_move_the_means() {
         rel(pw, solved.mean_power_w)
     );
     assert!(
-        rel(l, solved.mean_lift_n) < 2e-3,
+        rel(l, solved.mean_lift_n) < 8.8e-5,
         "L̄ marched {l} vs solved {}",
         solved.mean_lift_n
     );
     assert!(
-        rel(pw, solved.mean_power_w) < 2e-3,
+        rel(pw, solved.mean_power_w) < 5.4e-6,
         "P̄ marched {pw} vs solved {}",
         solved.mean_power_w
     );

@@ -77,14 +77,24 @@ fn shooting_matches_plain_marching_and_anderson() {
             ThoraxModel::Rigid => mean(&s.power_aero_w),
             ThoraxModel::Compliant => mean(&s.power_w),
         };
-        for (what, l, pw) in [
-            ("marched", mean(&s.lift_n), marched_power),
-            ("anderson", mixed.mean_lift_n, mixed.mean_power_w),
+        // 10× the measured ΔL̄, ΔP̄ (README, Verification).
+        let (marched_bound, anderson_bound) = match thorax {
+            ThoraxModel::Rigid => ((2.3e-5, 2.2e-5), (1.2e-9, 6.5e-8)),
+            ThoraxModel::Compliant => ((8.8e-5, 5.4e-6), (9.2e-8, 7.9e-7)),
+        };
+        for (what, l, pw, bound) in [
+            ("marched", mean(&s.lift_n), marched_power, marched_bound),
+            (
+                "anderson",
+                mixed.mean_lift_n,
+                mixed.mean_power_w,
+                anderson_bound,
+            ),
         ] {
             let (dl, dp) = (rel(l, shot.mean_lift_n), rel(pw, shot.mean_power_w));
             eprintln!("{thorax:?}: shooting vs {what}: ΔL̄ {dl:.2e}, ΔP̄ {dp:.2e}");
             assert!(
-                dl < 1e-5 && dp < 1e-5,
+                dl < bound.0 && dp < bound.1,
                 "{thorax:?} {what}: ΔL̄ {dl:.2e}, ΔP̄ {dp:.2e}"
             );
         }
@@ -239,12 +249,24 @@ fn warm_start_from_a_neighbour() {
 /// The beetle validation case (bending ~40°): Anderson mixing converges to
 /// a periodic state that plain marching from rest does not settle on
 /// (docs/numerics.md); its Floquet multipliers say why: a pair outside the
-/// unit circle, so the orbit is reported unstable.
+/// unit circle, so the orbit is reported unstable. The orbit also fails
+/// its self-checks (peak tip bending 36.4°, tip twist 15.8°, beyond the
+/// plate model's 15°; energy balance 3.1e-4 against 2.47e-4), so it is
+/// only reported with `numerics.allow_suspect`, and flagged.
 #[test]
 fn mixing_converges_to_an_unstable_beetle_orbit() {
     let mut p = flapopt::test_models::beetle();
     p.numerics.acceleration = Acceleration::Anderson;
+    let e = flapopt::simulate(&p).expect_err("the beetle orbit fails its checks");
+    assert!(
+        e.to_string()
+            .contains("tip_bending check failed: peak tip bending 36."),
+        "{e}"
+    );
+    p.numerics.allow_suspect = true;
     let r = run(&p);
+    let failed: Vec<&str> = r.suspect.iter().map(|v| v.check).collect();
+    assert_eq!(failed, ["energy_balance", "tip_bending", "tip_twist"]);
     let s = &r.stability;
     eprintln!(
         "beetle: max |μ| {:.4}, in-plane {:.4}",

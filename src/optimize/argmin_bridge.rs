@@ -17,6 +17,8 @@ use super::runner::Runner;
 
 /// Text of the termination reason set by [`Guarded`].
 pub(crate) const BUDGET_EXIT: &str = "evaluation budget spent";
+/// Text of the termination reason of an idle iteration ([`Guarded::idle_stop`]).
+pub(crate) const IDLE_EXIT: &str = "an iteration evaluated no new point";
 
 /// φ_μ through the runner, as an argmin cost function.
 pub(crate) struct PenaltyCost<'e, 'a> {
@@ -75,10 +77,14 @@ impl CostFunction for PenaltyCost<'_, '_> {
     }
 }
 
-/// Wraps an argmin solver and terminates it once the budget is spent.
+/// Wraps an argmin solver and terminates it once the budget is spent
+/// (and, with `idle_stop`, after an iteration that evaluated no new point).
 pub(crate) struct Guarded<'e, 'a, S> {
     pub inner: S,
     pub eval: &'e Runner<'a>,
+    /// Evaluations used when last checked, when idle iterations stop the
+    /// run (PSO: a swarm whose particles all sit on evaluated points).
+    pub idle_stop: Option<usize>,
 }
 
 impl<O, I: State, S: Solver<O, I>> Solver<O, I> for Guarded<'_, '_, S> {
@@ -96,9 +102,19 @@ impl<O, I: State, S: Solver<O, I>> Solver<O, I> for Guarded<'_, '_, S> {
 
     fn terminate(&mut self, state: &I) -> TerminationStatus {
         if self.eval.exhausted() {
-            TerminationStatus::Terminated(TerminationReason::SolverExit(BUDGET_EXIT.into()))
-        } else {
-            self.inner.terminate(state)
+            return TerminationStatus::Terminated(TerminationReason::SolverExit(
+                BUDGET_EXIT.into(),
+            ));
         }
+        if let Some(last) = self.idle_stop.as_mut() {
+            let used = self.eval.used();
+            if used == *last {
+                return TerminationStatus::Terminated(TerminationReason::SolverExit(
+                    IDLE_EXIT.into(),
+                ));
+            }
+            *last = used;
+        }
+        self.inner.terminate(state)
     }
 }

@@ -83,6 +83,7 @@ fn run(eval: &Runner<'_>, settings: &Settings) -> Result<StopReason, OptError> {
             Guarded {
                 inner: solver,
                 eval,
+                idle_stop: None,
             },
         )
         .configure(|s| s.max_iters(eval.budget() as u64))

@@ -136,6 +136,9 @@ pub enum StopReason {
     Stalled,
     /// An observer stopped the run (Ctrl-C, a time limit).
     Interrupted,
+    /// PSO: a fresh swarm evaluated no new point (all its particles on
+    /// points already evaluated), so the budget cannot be spent.
+    Collapsed,
 }
 
 impl StopReason {
@@ -146,6 +149,7 @@ impl StopReason {
             StopReason::Converged => "converged",
             StopReason::Stalled => "stalled",
             StopReason::Interrupted => "interrupted",
+            StopReason::Collapsed => "collapsed",
         }
     }
 }

@@ -197,6 +197,30 @@ pub fn all() -> Vec<HsProblem> {
     vec![hs18(), hs21(), hs24(), hs29(), hs30(), hs35(), hs65()]
 }
 
+/// A thin crescent at a bound (not a Hock–Schittkowski problem): maximise
+/// x₂ over [0, 1]² inside the circle of radius 0.3 about (0, 0.5) and
+/// outside the circle of radius 0.29 about (−0.02, 0.5). The feasible set
+/// is a crescent 0.01–0.03 wide (about 1 % of the box), whose upper tip
+/// touches the bound x₁ = 0; the optimum is that tip, x* = (0, 0.8),
+/// f* = −0.8 (g₁ active, g₂ = 0.0063).
+pub fn crescent() -> HsProblem {
+    HsProblem {
+        name: "crescent",
+        lower: vec![0.0, 0.0],
+        upper: vec![1.0, 1.0],
+        start: vec![0.5, 0.5],
+        f_star: -0.8,
+        x_star: vec![0.0, 0.8],
+        f: |x| -x[1],
+        g: |x| {
+            vec![
+                0.09 - x[0] * x[0] - (x[1] - 0.5).powi(2),
+                (x[0] + 0.02).powi(2) + (x[1] - 0.5).powi(2) - 0.0841,
+            ]
+        },
+    }
+}
+
 /// A stand-in for the wing problem: n variables in [0, 1]ⁿ, a smooth
 /// non-separable objective ("lift") to maximise, one curved upper limit
 /// ("power") that is active at the optimum, deterministic pseudo-noise of

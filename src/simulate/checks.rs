@@ -9,8 +9,10 @@ use super::SimResult;
 /// Relative energy-balance tolerance per (2π/N)², N the steps per cycle
 /// used. The balance |P̄ − D̄| / D̄ of the trapezoidal rule falls as N⁻²:
 /// measured 0.039–0.058·(2π/N)² on the benchmark (400 and 800 steps), the
-/// benchmark with E = 10 GPa (200) and the RoboBee (200, 400); 1.0 leaves a
-/// margin of 17× or more (tol 2.5e-4 at the default 400 steps).
+/// benchmark with E = 10 GPa (200) and the RoboBee (200, 400), 0.028 on the
+/// Nano Hummingbird (400); 1.0 leaves a margin of 17× or more (tol 2.5e-4
+/// at the default 400 steps). The beetle validation case, outside the
+/// plate model (36° tip bending), measures 1.25.
 pub const BALANCE_PER_STEP2: f64 = 1.0;
 
 /// Largest peak tip bending |ζ(R)| and tip twist |η(R)| (degrees). The
