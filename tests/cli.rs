@@ -240,7 +240,7 @@ fn result_failing_a_check_is_an_error_or_suspect() {
     assert!(
         run.stderr.starts_with(
             "error: simulation failed: result rejected: energy_balance check failed: |P̄ - D̄| / D̄ = "
-        ) && run.stderr.contains("exceeds 2.47e-4 (= 1·(2π/N)², N = 400 steps per cycle)"),
+        ) && run.stderr.contains("exceeds 7.40e-3 (= 30·(2π/N)², N = 400 steps per cycle)"),
         "{}",
         run.stderr
     );

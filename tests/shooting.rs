@@ -251,8 +251,8 @@ fn warm_start_from_a_neighbour() {
 /// (docs/numerics.md); its Floquet multipliers say why: a pair outside the
 /// unit circle, so the orbit is reported unstable. The orbit also fails
 /// its self-checks (peak tip bending 36.4°, tip twist 15.8°, beyond the
-/// plate model's 15°; energy balance 3.1e-4 against 2.47e-4), so it is
-/// only reported with `numerics.allow_suspect`, and flagged.
+/// plate model's 15°), so it is only reported with
+/// `numerics.allow_suspect`, and flagged.
 #[test]
 fn mixing_converges_to_an_unstable_beetle_orbit() {
     let mut p = flapopt::test_models::beetle();
@@ -266,7 +266,7 @@ fn mixing_converges_to_an_unstable_beetle_orbit() {
     p.numerics.allow_suspect = true;
     let r = run(&p);
     let failed: Vec<&str> = r.suspect.iter().map(|v| v.check).collect();
-    assert_eq!(failed, ["energy_balance", "tip_bending", "tip_twist"]);
+    assert_eq!(failed, ["tip_bending", "tip_twist"]);
     let s = &r.stability;
     eprintln!(
         "beetle: max |μ| {:.4}, in-plane {:.4}",

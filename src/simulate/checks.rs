@@ -8,12 +8,14 @@ use super::SimResult;
 
 /// Relative energy-balance tolerance per (2π/N)², N the steps per cycle
 /// used. The balance |P̄ − D̄| / D̄ of the trapezoidal rule falls as N⁻²:
-/// measured 0.039–0.058·(2π/N)² on the benchmark (400 and 800 steps), the
-/// benchmark with E = 10 GPa (200) and the RoboBee (200, 400), 0.028 on the
-/// Nano Hummingbird (400); 1.0 leaves a margin of 17× or more (tol 2.5e-4
-/// at the default 400 steps). The beetle validation case, outside the
-/// plate model (36° tip bending), measures 1.25.
-pub const BALANCE_PER_STEP2: f64 = 1.0;
+/// measured 0.028–0.058·(2π/N)² on the shipped benchmark, Nano Hummingbird
+/// and RoboBee (and the benchmark with E = 10 GPa), 1.25 on the beetle
+/// validation case, and up to 6.2 (|P̄ − D̄| / D̄ = 1.5e-3 at 400 steps) on
+/// designs the global optimizer visits on the wing problem; 30 leaves ≥ 5×
+/// over the worst of those (tol 7.4e-3 at the default 400 steps), while the
+/// energy-creating states it exists for are off by orders of magnitude
+/// (7e13 at a 1e9 Hz drive).
+pub const BALANCE_PER_STEP2: f64 = 30.0;
 
 /// Largest peak tip bending |ζ(R)| and tip twist |η(R)| (degrees). The
 /// von Kármán strains of MODEL.md §3 drop the ½(∂u_d/∂x0)² term of the
@@ -149,7 +151,7 @@ mod tests {
     #[test]
     fn a_balanced_result_passes() {
         assert!(violations(&balanced(1e-5), true).is_empty());
-        assert_eq!(balance_tolerance(400), (2.0 * std::f64::consts::PI / 400.0).powi(2));
+        assert_eq!(balance_tolerance(400), 30.0 * (2.0 * std::f64::consts::PI / 400.0).powi(2));
     }
 
     #[test]
