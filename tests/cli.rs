@@ -182,7 +182,8 @@ fn override_reaches_the_field_it_names() {
 }
 
 /// A step that fails at every refinement reports the last attempt (the
-/// finest, 4× the steps), where it failed and every attempt tried.
+/// finest, 4× the steps), where it failed, in which coordinate, and every
+/// attempt tried.
 #[test]
 fn failed_step_reports_the_last_retry() {
     let run = flapopt(&["simulate", "--set", "numerics.steps_per_cycle=50"]);
@@ -192,6 +193,7 @@ fn failed_step_reports_the_last_retry() {
         "error: simulation failed: Newton-Raphson failed at cycle 1, step ",
         " of 200 (t = ",
         "steps per cycle tried: 50, 100, 200)",
+        ", largest in coordinate ",
     ] {
         assert!(
             run.stderr.contains(needle),

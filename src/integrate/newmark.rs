@@ -86,7 +86,13 @@ pub struct Newmark {
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum StepError {
     NonFinite,
-    NoConvergence { iterations: usize, correction: f64 },
+    /// Newton did not converge; `coordinate` had the largest scaled
+    /// correction at the last iteration (an index of [`dof::NAMES`]).
+    NoConvergence {
+        iterations: usize,
+        correction: f64,
+        coordinate: usize,
+    },
 }
 
 /// A completed step: the new state and what its equations gave.
@@ -111,6 +117,16 @@ impl Newmark {
             u_scale,
             accel_scale,
         }
+    }
+
+    /// The coordinate of the largest scaled entry of x.
+    fn largest(&self, x: &DofVec) -> usize {
+        (0..NDOF)
+            .max_by(|&a, &b| {
+                let s = |i: usize| (x[i] / if i == dof::U { self.u_scale } else { 1.0 }).abs();
+                s(a).total_cmp(&s(b))
+            })
+            .unwrap_or(0)
     }
 
     fn scaled_norm(&self, x: &DofVec) -> f64 {
@@ -252,6 +268,7 @@ impl Newmark {
                 return Err(StepError::NoConvergence {
                     iterations: it,
                     correction: corr,
+                    coordinate: self.largest(&delta),
                 });
             }
             a += delta;

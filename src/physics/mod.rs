@@ -24,6 +24,8 @@ pub mod dof {
     pub const U: usize = 4;
     pub const ZETA1: usize = 5;
     pub const ZETA2: usize = 6;
+    /// The coordinates' names, by index (for messages).
+    pub const NAMES: [&str; super::NDOF] = ["phi_w", "alpha", "eta1", "eta2", "u", "zeta1", "zeta2"];
 }
 
 pub type Vec3 = nalgebra::Vector3<f64>;

@@ -125,11 +125,14 @@ pub enum SimError {
     Param(#[from] ParamError),
     #[error("simulation diverged: non-finite state at {at}")]
     NonFinite { at: Place },
-    #[error("Newton-Raphson failed at {at}: scaled correction {residual:.3e} after {iterations} iterations")]
+    #[error("Newton-Raphson failed at {at}: scaled correction {residual:.3e} after {iterations} iterations, largest in coordinate {coordinate}")]
     NewtonFailed {
         at: Place,
         iterations: usize,
         residual: f64,
+        /// The coordinate with the largest correction (`phi_w`, `alpha`,
+        /// `eta1`, `eta2`, `u`, `zeta1`, `zeta2`).
+        coordinate: &'static str,
     },
     #[error("no periodic state within {cycles} cycles at {steps_per_cycle} steps per cycle (cycle-start mismatch {residual:.3e}, tolerance {tol:.1e})")]
     NotPeriodic {
@@ -269,10 +272,12 @@ fn step_error(at: Place, e: CycleError) -> SimError {
         StepError::NoConvergence {
             iterations,
             correction,
+            coordinate,
         } => SimError::NewtonFailed {
             at,
             iterations,
             residual: correction,
+            coordinate: crate::physics::dof::NAMES[coordinate.min(NDOF - 1)],
         },
     }
 }
