@@ -281,6 +281,9 @@ fn warm_start_from_a_neighbour() {
 #[test]
 fn mixing_converges_to_an_unstable_beetle_orbit() {
     let mut p = flapopt::test_models::beetle();
+    // The shipped file sets allow_suspect; without it the orbit is refused.
+    assert!(p.numerics.allow_suspect);
+    p.numerics.allow_suspect = false;
     p.numerics.acceleration = Acceleration::Anderson;
     let e = flapopt::simulate(&p).expect_err("the beetle orbit fails its checks");
     assert!(
@@ -309,8 +312,7 @@ fn mixing_converges_to_an_unstable_beetle_orbit() {
 /// bend beyond the plate model's range, hence `allow_suspect`).
 #[test]
 fn default_search_finds_a_stable_beetle_orbit_beside_the_unstable_one() {
-    let mut p = flapopt::test_models::beetle();
-    p.numerics.allow_suspect = true;
+    let p = flapopt::test_models::beetle();
     let mut q = p.clone();
     q.numerics.acceleration = Acceleration::Anderson;
     let (a, b) = (run(&p), run(&q));
