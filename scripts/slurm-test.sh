@@ -182,7 +182,14 @@ done
 # 4. Against an unsharded run.
 "$FLAPOPT" sweep "${SWEEP_ARGS[@]}" --out "$OUT/whole" >/dev/null
 cmp "$OUT/merged/sweep.csv" "$OUT/whole/sweep.csv"
-cmp "$OUT/merged/sweep.json" "$OUT/whole/sweep.json"
+# sweep.json equal apart from the whole run's thread count (a merge of
+# shards run on different nodes records none).
+python3 - "$OUT/merged/sweep.json" "$OUT/whole/sweep.json" <<'PY'
+import json, sys
+merged, whole = (json.load(open(p)) for p in sys.argv[1:])
+assert "threads" not in merged and isinstance(whole.pop("threads"), int), "threads"
+sys.exit(0 if merged == whole else "merged sweep.json differs from the unsharded one")
+PY
 rows=$(($(wc -l <"$OUT/merged/sweep.csv") - 1))
 [ "$rows" = 6 ] || { say "expected 6 rows, got $rows"; exit 1; }
 say "PASS: $SHARDS-shard job array + dependent merge equal the unsharded sweep ($rows rows, byte for byte) in $(($(date +%s) - started)) s"
