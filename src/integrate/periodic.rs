@@ -8,14 +8,20 @@
 //!
 //! - `shooting` (default): Newton's method on G(X) = Φ(X) − X with the
 //!   monodromy matrix M = ∂Φ/∂X from tangent propagation
-//!   ([`super::cycle::run_with_monodromy`]): (M − I) ΔX = −G(X). A few plain
-//!   cycles from rest predict X; the Newton step is limited to a trust
-//!   radius that halves when a step fails to reduce ‖G‖∞ and doubles after
-//!   a good one; M is reused over cycles (chord iterations) while ‖G‖
-//!   contracts by [`CHORD_RATIO`] per cycle, and rebuilt otherwise; the cycle
-//!   that is expected to converge is run with its monodromy, so the reported
-//!   stability is that of the converged orbit. When Newton stalls the search
-//!   falls back to Anderson mixing from the best state reached.
+//!   ([`super::cycle::run`] with [`super::cycle::Options::with_monodromy`]):
+//!   (M − I) ΔX = −G(X). A few plain cycles from rest predict X; the Newton
+//!   step is limited to a trust radius that halves when a step fails to
+//!   reduce ‖G‖∞ and doubles after a good one; M is reused over cycles
+//!   (chord iterations) while ‖G‖ contracts by [`CHORD_RATIO`] per cycle,
+//!   and rebuilt otherwise. Each shooting cycle starts its steps' Newton
+//!   iterations from the previous cycle corrected by the tangents, and a
+//!   cycle that only steers the search is solved to a tolerance
+//!   proportional to the mismatch ([`INEXACT_FACTOR`]); the cycle expected
+//!   to converge is solved to full accuracy and run with its monodromy
+//!   unless the last one was built within [`FLOQUET_OFFSET`] of it, so the
+//!   reported stability is that of the converged orbit to that distance.
+//!   When Newton stalls the search falls back to Anderson mixing from the
+//!   best state reached.
 //! - `anderson`: Anderson mixing of the cycle-start states ([`super::anderson`]).
 //! - `none`: plain marching, cycle after cycle.
 //!

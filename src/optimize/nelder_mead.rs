@@ -1,7 +1,7 @@
 //! Nelder–Mead on the exact penalty, with restarts.
 //!
 //! argmin's `NelderMead` (`Vec<f64>` parameters) minimises the finite merit
-//! φ_μ of [`penalty`](super::penalty) through [`PenaltyCost`]. A run starts
+//! φ_μ of [`penalty`](super::penalty) through `PenaltyCost`. A run starts
 //! with the simplex {x₀, x₀ + r eᵢ} (steps flipped to −r at an upper bound)
 //! and ends when the standard deviation of the vertex costs drops below
 //! `tol · (1 + |φ(x₀)|)`. Each restart starts from the best merit point so

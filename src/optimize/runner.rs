@@ -90,7 +90,7 @@ pub struct OptResult {
     /// `best`), de-duplicated as `alternatives()` describes.
     pub alternatives: Vec<Alternative>,
     pub history: Vec<Record>,
-    /// Evaluations of `history` taken from [`Runner::replay`] records
+    /// Evaluations of `history` taken from `Runner::replay` records
     /// instead of being computed.
     pub reused: usize,
 }

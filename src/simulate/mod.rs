@@ -79,7 +79,7 @@ pub struct SimResult {
     /// Phase lag of φ_w behind φ, first harmonic (degrees).
     pub phase_lag_deg: f64,
     pub stats: Stats,
-    /// The self-checks this result failed ([`checks`]); empty unless
+    /// The self-checks this result failed (`simulate::checks`); empty unless
     /// `numerics.allow_suspect` let a failing result through.
     #[serde(deserialize_with = "checks::read_violations")]
     pub suspect: Vec<Violation>,
@@ -141,7 +141,7 @@ pub enum SimError {
         residual: f64,
         tol: f64,
     },
-    /// The result failed a self-check ([`checks`]); set
+    /// The result failed a self-check (`simulate::checks`); set
     /// `numerics.allow_suspect = true` to get it flagged `suspect` instead.
     #[error("result rejected: {}", join(failed))]
     Invariant { failed: Vec<Violation> },
