@@ -16,7 +16,7 @@
 //!   and rebuilt otherwise. Each shooting cycle starts its steps' Newton
 //!   iterations from the previous cycle corrected by the tangents, and a
 //!   cycle that only steers the search is solved to a tolerance
-//!   proportional to the mismatch ([`INEXACT_FACTOR`]); the cycle expected
+//!   proportional to the mismatch (`INEXACT_FACTOR`); the cycle expected
 //!   to converge is solved to full accuracy and run with its monodromy
 //!   unless the last one was built within [`FLOQUET_OFFSET`] of it, so the
 //!   reported stability is that of the converged orbit to that distance.
