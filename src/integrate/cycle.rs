@@ -211,7 +211,7 @@ pub fn march(
     let err = |step| move |error| CycleError { step, error };
     let singular = |step| CycleError {
         step,
-        error: StepError::NonFinite,
+        error: StepError::NonFinite { coordinate: None },
     };
     let sensitivity = opts.sensitivity;
     let reference = opts.reference.filter(|r| r.states.len() == steps);

@@ -85,7 +85,10 @@ pub struct Newmark {
 /// Why a step failed.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum StepError {
-    NonFinite,
+    /// A non-finite residual or correction: `coordinate` is the first
+    /// coordinate (an index of [`dof::NAMES`]) where it appeared; `None` for
+    /// a singular step matrix.
+    NonFinite { coordinate: Option<usize> },
     /// Newton did not converge; `coordinate` had the largest scaled
     /// correction at the last iteration (an index of [`dof::NAMES`]).
     NoConvergence {
@@ -218,7 +221,8 @@ impl Newmark {
                     self.jacobian(model, here, c, false, stats).0
                 }
             };
-            let mut delta = j.solve(&(-r)).ok_or(StepError::NonFinite)?;
+            let singular = StepError::NonFinite { coordinate: None };
+            let mut delta = j.solve(&(-r)).ok_or(singular)?;
             let mut corr = self.scaled_norm(&delta);
             let mut j = j;
             // A carried-over matrix whose correction grows (or is not
@@ -227,12 +231,15 @@ impl Newmark {
             // away, where the rebuilt matrix would then be formed.
             if !fresh && (corr > prev || !corr.is_finite()) {
                 j = self.jacobian(model, here, c, false, stats).0;
-                delta = j.solve(&(-r)).ok_or(StepError::NonFinite)?;
+                delta = j.solve(&(-r)).ok_or(singular)?;
                 corr = self.scaled_norm(&delta);
                 (fresh, same) = (true, false);
             }
             if !corr.is_finite() {
-                return Err(StepError::NonFinite);
+                let bad = |v: &DofVec| (0..NDOF).find(|&i| !v[i].is_finite());
+                return Err(StepError::NonFinite {
+                    coordinate: bad(&r).or_else(|| bad(&delta)),
+                });
             }
             // Converged when the correction, or the error left after it,
             // θ/(1 − θ)·‖δ‖ with θ the observed contraction of the same

@@ -123,8 +123,12 @@ impl std::fmt::Display for Place {
 pub enum SimError {
     #[error("invalid parameter: {0}")]
     Param(#[from] ParamError),
-    #[error("simulation diverged: non-finite state at {at}")]
-    NonFinite { at: Place },
+    #[error("simulation diverged: non-finite values at {at}, {what}")]
+    NonFinite {
+        at: Place,
+        /// `first in coordinate NAME`, or `singular step matrix`.
+        what: String,
+    },
     #[error("Newton-Raphson failed at {at}: scaled correction {residual:.3e} after {iterations} iterations, largest in coordinate {coordinate}")]
     NewtonFailed {
         at: Place,
@@ -268,7 +272,13 @@ const MAX_REFINEMENTS: usize = 2;
 
 fn step_error(at: Place, e: CycleError) -> SimError {
     match e.error {
-        StepError::NonFinite => SimError::NonFinite { at },
+        StepError::NonFinite { coordinate } => SimError::NonFinite {
+            at,
+            what: coordinate.map_or_else(
+                || "singular step matrix".to_string(),
+                |i| format!("first in coordinate {}", crate::physics::dof::NAMES[i.min(NDOF - 1)]),
+            ),
+        },
         StepError::NoConvergence {
             iterations,
             correction,
@@ -361,5 +371,34 @@ fn reduce(series: TimeSeries, stats: Stats, frequency: f64, status: Status) -> S
         stats,
         suspect: Vec::new(),
         final_cycle: series,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A failed step's error names where it happened and in which coordinate.
+    #[test]
+    fn step_errors_name_the_coordinate() {
+        let at = || Place {
+            cycle: 3,
+            step: 17,
+            steps_per_cycle: 400,
+            attempts: vec![400],
+        };
+        let err = |error| step_error(at(), CycleError { step: 17, error }).to_string();
+        let e = err(StepError::NonFinite {
+            coordinate: Some(crate::physics::dof::ALPHA),
+        });
+        assert!(e.ends_with("steps per cycle tried: 400), first in coordinate alpha"), "{e}");
+        let e = err(StepError::NonFinite { coordinate: None });
+        assert!(e.ends_with("singular step matrix"), "{e}");
+        let e = err(StepError::NoConvergence {
+            iterations: 50,
+            correction: 2.0,
+            coordinate: crate::physics::dof::U,
+        });
+        assert!(e.ends_with("after 50 iterations, largest in coordinate u"), "{e}");
     }
 }
