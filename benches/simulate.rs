@@ -101,21 +101,19 @@ fn floquet(c: &mut Criterion) {
     g.bench_function("floquet_eigen_analysis", |b| {
         b.iter(|| analyse(&scaled).max_floquet_modulus)
     });
-    g.bench_function("cycle_with_monodromy", |b| {
-        b.iter(|| {
-            flapopt::integrate::cycle::run(
-                &m,
-                &nm,
-                400,
-                (&w, &wd),
-                flapopt::integrate::cycle::Options::with_monodromy(),
-                &mut stats,
-            )
+    // One cycle from the orbit's start, marched without recording its
+    // histories, with or without its monodromy.
+    use flapopt::integrate::cycle::{march, Options};
+    let mut cycle = |opts: Options| {
+        march(&m, &nm, 400, (&w, &wd), opts, &mut stats)
             .expect("cycle")
             .end
             .t
-        })
+    };
+    g.bench_function("cycle_with_monodromy", |b| {
+        b.iter(|| cycle(Options::with_monodromy()))
     });
+    g.bench_function("cycle_plain", |b| b.iter(|| cycle(Options::plain())));
     // The kernels one step is made of, at the orbit's cycle start.
     let (d, wdd) = (m.driver(0.0), w * 0.0 + wd * 1.0);
     g.bench_function("kernel_residual", |b| {
@@ -126,21 +124,6 @@ fn floquet(c: &mut Criterion) {
     });
     g.bench_function("kernel_step_matrix", |b| {
         b.iter(|| m.step_matrix((&w, &wd, &wdd), nm.coefficients())[(1, 1)])
-    });
-    g.bench_function("cycle_plain", |b| {
-        b.iter(|| {
-            flapopt::integrate::cycle::march(
-                &m,
-                &nm,
-                400,
-                (&w, &wd),
-                flapopt::integrate::cycle::Options::plain(),
-                &mut stats,
-            )
-            .expect("cycle")
-            .end
-            .t
-        })
     });
     g.finish();
 }
