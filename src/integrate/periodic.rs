@@ -170,8 +170,9 @@ struct Search<'a> {
     scale: Scale,
     stats: Stats,
     /// The last shooting cycle and the tangents δẅ of the last one marched
-    /// with them: the Newton start of each step of the next shooting cycle
-    /// ([`Options::reference`]).
+    /// with them: the Newton start of each step of every later cycle
+    /// ([`Options::reference`]), the Anderson fallback's included (it keeps
+    /// the last shooting cycle; only the starts depend on it).
     reference: Option<Marched>,
     tangents: Vec<Sens>,
     /// The last exact monodromy and the scaled start it was built from.
@@ -211,8 +212,8 @@ impl Search<'_> {
         self.eval_at(x, sensitivity, Accuracy::Full)
     }
 
-    /// Run one cycle from scaled x; the shooting's cycles start their steps
-    /// from the last cycle with tangents ([`Search::reference`]).
+    /// Run one cycle from scaled x; once shooting has run a cycle, the steps
+    /// start from [`Search::reference`].
     fn eval_at(
         &mut self,
         x: &DVector<f64>,
