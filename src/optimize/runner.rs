@@ -17,9 +17,10 @@
 //! - stops the run when an observer returns [`ControlFlow::Break`] (Ctrl-C,
 //!   a time limit): no new point is reserved after that, every solver sees
 //!   [`Runner::exhausted`], the points of a batch not started yet are left
-//!   out (a batch stops after the evaluations in flight), and the result
-//!   reports [`StopReason::Interrupted`] with the history up to the first
-//!   point left out (observers have seen every finished evaluation);
+//!   out (a batch stops after the evaluations in flight) unless a later
+//!   point of the history finished (those are evaluated at the end, so the
+//!   history has no holes), and the result reports
+//!   [`StopReason::Interrupted`] with every finished evaluation;
 //! - replays recorded evaluations ([`Runner::replay`], for `--resume`): a
 //!   reserved point that was recorded takes its recorded outcome instead of
 //!   being evaluated, in the same place of the history and against the same
@@ -431,32 +432,10 @@ impl<'a> Runner<'a> {
                 }
             }
         }
-        // 2. Evaluate them in parallel; file and observe each as it finishes.
+        // 2. Evaluate them in parallel; file and observe each as it finishes
+        //    (after a stop, points not started yet are skipped).
         fresh.par_iter().for_each(|&(i, index)| {
-            if self.interrupted() {
-                return;
-            }
-            let outcome = match self.recorded.get(&keys[i]) {
-                Some(o) => {
-                    self.lock().reused += 1;
-                    o.clone()
-                }
-                None => self.evaluate_raw(&points[i]),
-            };
-            let record = Record {
-                x: points[i].clone(),
-                outcome,
-            };
-            // Every observer sees every record, also after one said stop.
-            let mut stop = false;
-            for obs in &self.observers {
-                stop |= obs(&record).is_break();
-            }
-            if stop {
-                self.stopped.store(true, Ordering::SeqCst);
-            }
-            self.lock().finish(index, record);
-            self.done.notify_all();
+            self.run_point(&points[i], &keys[i], index, true);
         });
         // 3. Resolve every point, waiting for ones another batch evaluates
         //    (after a stop, a point not in the history has no index).
@@ -475,6 +454,37 @@ impl<'a> Runner<'a> {
             }
         }
         result
+    }
+
+    /// Evaluates (or replays) one reserved point, observes it and files it
+    /// under `index`; returns false, doing nothing, when `skip_if_stopped`
+    /// and the run has stopped.
+    fn run_point(&self, x: &[f64], k: &Key, index: usize, skip_if_stopped: bool) -> bool {
+        if skip_if_stopped && self.interrupted() {
+            return false;
+        }
+        let outcome = match self.recorded.get(k) {
+            Some(o) => {
+                self.lock().reused += 1;
+                o.clone()
+            }
+            None => self.evaluate_raw(x),
+        };
+        let record = Record {
+            x: x.to_vec(),
+            outcome,
+        };
+        // Every observer sees every record, also after one said stop.
+        let mut stop = false;
+        for obs in &self.observers {
+            stop |= obs(&record).is_break();
+        }
+        if stop {
+            self.stopped.store(true, Ordering::SeqCst);
+        }
+        self.lock().finish(index, record);
+        self.done.notify_all();
+        true
     }
 
     /// Calls the problem, turning panics and malformed values into failures.
@@ -497,8 +507,30 @@ impl<'a> Runner<'a> {
         Ok(out)
     }
 
+    /// Evaluates the points skipped after a stop that lie below one that
+    /// finished, so the history holds every finished evaluation, with no
+    /// holes (called once every batch is over).
+    fn fill_holes(&self) {
+        let holes: Vec<(Key, usize)> = {
+            let st = self.lock();
+            let Some(&last) = st.waiting.keys().next_back() else {
+                return;
+            };
+            st.memo
+                .iter()
+                .filter(|&(_, &i)| i < last && i >= st.history.len() && !st.waiting.contains_key(&i))
+                .map(|(k, &i)| (k.clone(), i))
+                .collect()
+        };
+        holes.par_iter().for_each(|(k, index)| {
+            let x: Vec<f64> = k.iter().map(|&b| f64::from_bits(b)).collect();
+            self.run_point(&x, k, *index, false);
+        });
+    }
+
     /// Finishes the run; an observer's stop wins over the solver's reason.
     fn into_result(self, stop_reason: StopReason) -> OptResult {
+        self.fill_holes();
         let stop_reason = if self.interrupted() {
             StopReason::Interrupted
         } else {
@@ -637,5 +669,66 @@ mod tests {
         let r = runner.into_result(StopReason::Budget);
         assert_eq!(r.stop_reason, StopReason::Interrupted);
         assert_eq!(r.history.len(), 1);
+    }
+
+    /// A stop that comes from a later point of a batch while an earlier one
+    /// is still waiting to start (two threads, the first point slow) still
+    /// ends with every finished evaluation in the history, and no hole.
+    #[test]
+    fn a_stop_keeps_every_finished_evaluation() {
+        struct SlowFirst(AtomicUsize);
+        impl ConstrainedProblem for SlowFirst {
+            type Error = String;
+            fn dimension(&self) -> usize {
+                1
+            }
+            fn bounds(&self) -> (Vec<f64>, Vec<f64>) {
+                (vec![-1.0], vec![1.0])
+            }
+            fn num_constraints(&self) -> usize {
+                0
+            }
+            fn evaluate(&self, x: &[f64]) -> Result<Evaluation, String> {
+                self.0.fetch_add(1, Ordering::SeqCst);
+                if x[0] == 0.0 {
+                    std::thread::sleep(std::time::Duration::from_millis(100));
+                }
+                Ok(Evaluation {
+                    objective: x[0],
+                    constraints: vec![],
+                })
+            }
+        }
+        let p = SlowFirst(AtomicUsize::new(0));
+        let settings = Settings {
+            budget: 10,
+            ..Settings::default()
+        };
+        let seen = AtomicUsize::new(0);
+        // Stop on the first point of the second half of the batch.
+        let stop = |r: &Record| {
+            seen.fetch_add(1, Ordering::SeqCst);
+            if r.x[0] == -0.4 {
+                ControlFlow::Break(())
+            } else {
+                ControlFlow::Continue(())
+            }
+        };
+        let runner = Runner::new(&p, &settings).expect("valid").observe(&stop);
+        let xs: Vec<Vec<f64>> = (0..8).map(|i| vec![-0.1 * i as f64]).collect();
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(2)
+            .build()
+            .expect("pool");
+        pool.install(|| runner.evaluate_batch(&xs));
+        let r = runner.into_result(StopReason::Budget);
+        assert_eq!(r.stop_reason, StopReason::Interrupted);
+        let n = seen.load(Ordering::SeqCst);
+        assert_eq!(r.history.len(), n, "every observed evaluation is kept");
+        assert_eq!(p.0.load(Ordering::SeqCst), n, "and evaluated once");
+        assert!((5..8).contains(&n), "{n}: points 0..=4 kept, the rest left out");
+        for (k, rec) in r.history.iter().enumerate() {
+            assert_eq!(rec.x, xs[k], "history in reservation order");
+        }
     }
 }
