@@ -22,6 +22,7 @@ use flapopt::io::output::{timeseries_columns, write_columns_csv};
 use flapopt::io::plot::{draw_legend, ensure_font, FAMILY};
 use flapopt::io::sweep_problem::Sweep;
 use flapopt::io::sweep_table::{human, sweep_header, sweep_row, SweepTable};
+use flapopt::io::timeseries_plot::{cycle_fraction_and_downstrokes, draw_downstrokes};
 use flapopt::physics::model::Model;
 use flapopt::physics::{dof, DofVec};
 use flapopt::study::{Axis, Grid, Quantity, Shard};
@@ -414,7 +415,7 @@ fn time_histories(optima: &[Optimum]) -> Res<String> {
         }
         let file = format!("timeseries_{power}.png");
         draw_histories(&img(&file), power, &pair)?;
-        writeln!(s, "![time histories, {power} power](img/stiffness-study/{file})\n\n*Optima for {power} power: rigid (blue) vs compliant thorax (orange); thin dashed: the driver angle φ (with the rigid thorax it is φ_w, hidden under it). Panels: φ_w, α, lift, driver power.*\n")?;
+        writeln!(s, "![time histories, {power} power](img/stiffness-study/{file})\n\n*Optima for {power} power: rigid (blue) vs compliant thorax (orange); thin dashed: the driver angle φ (with the rigid thorax it is φ_w, hidden under it); grey: downstrokes (dφ/dt > 0). Panels: φ_w, α, lift, driver power.*\n")?;
     }
     Ok(s)
 }
@@ -432,6 +433,11 @@ fn draw_histories(path: &Path, power: &str, pair: &[&Optimum]) -> Res<()> {
         (FAMILY, 24),
     )?;
     let panels = root.split_evenly((4, 1));
+    // Both optima share the driver's frequency and phase: one set of bands.
+    let shade = pair
+        .first()
+        .map(|o| cycle_fraction_and_downstrokes(&o.result.final_cycle).1)
+        .unwrap_or_default();
     type Get = fn(&flapopt::TimeSeries) -> Vec<f64>;
     let rows: [(&str, Get, Option<Get>); 4] = [
         (
@@ -453,11 +459,7 @@ fn draw_histories(path: &Path, power: &str, pair: &[&Optimum]) -> Res<()> {
             .zip(COLOURS)
             .flat_map(|(o, c)| {
                 let ts = &o.result.final_cycle;
-                let x: Vec<f64> = ts
-                    .t_s
-                    .iter()
-                    .map(|t| (t - ts.t_s[0]) / (ts.t_s[ts.t_s.len() - 1] - ts.t_s[0]))
-                    .collect();
+                let (x, _) = cycle_fraction_and_downstrokes(ts);
                 let mut v = vec![(
                     o.thorax.to_string(),
                     c,
@@ -476,7 +478,7 @@ fn draw_histories(path: &Path, power: &str, pair: &[&Optimum]) -> Res<()> {
             })
             .collect();
         series.sort_by_key(|s| s.2); // the driver's dashed lines on top
-        panel(area, label, &series)?;
+        panel(area, label, &series, &shade)?;
     }
     root.present()?;
     Ok(())
@@ -486,6 +488,7 @@ fn panel(
     area: &DrawingArea<BitMapBackend<'_>, plotters::coord::Shift>,
     label: &str,
     series: &[Series],
+    shade: &[(f64, f64)],
 ) -> Res<()> {
     let ys = series.iter().flat_map(|s| s.3.iter().map(|p| p.1));
     let (lo, hi) = ys.fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), y| {
@@ -504,6 +507,7 @@ fn panel(
         .label_style((FAMILY, 14))
         .axis_desc_style((FAMILY, 16))
         .draw()?;
+    draw_downstrokes(&mut chart, shade, (lo - pad)..(hi + pad))?;
     for (name, c, dashed, pts) in series {
         let style = c.stroke_width(if *dashed { 1 } else { 3 });
         let drawn = match dashed {

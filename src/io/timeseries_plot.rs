@@ -7,6 +7,7 @@
 
 use std::path::{Path, PathBuf};
 
+use plotters::coord::types::RangedCoordf64;
 use plotters::prelude::*;
 
 use super::output::OutputError;
@@ -60,9 +61,7 @@ pub fn write_timeseries_pngs(
         ));
     }
     ensure_font().map_err(|e| OutputError::write(&path0, e))?;
-    let period = ts.t_s[n - 1];
-    let x: Vec<f64> = ts.t_s.iter().map(|t| t / period).collect();
-    let shade = downstrokes(&x, &ts.phi);
+    let (x, shade) = cycle_fraction_and_downstrokes(ts);
     let line = |label, values: Vec<f64>, width| Line {
         label,
         values,
@@ -125,9 +124,37 @@ pub fn write_timeseries_pngs(
     Ok(written)
 }
 
+/// Grey bands over the `shade` intervals of t/T, from `y.start` to
+/// `y.end`, with a legend entry.
+pub fn draw_downstrokes<DB: DrawingBackend>(
+    chart: &mut ChartContext<'_, DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>,
+    shade: &[(f64, f64)],
+    y: std::ops::Range<f64>,
+) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
+    let grey = BLACK.mix(0.08);
+    chart
+        .draw_series(
+            shade
+                .iter()
+                .map(|&(a, b)| Rectangle::new([(a, y.start), (b, y.end)], grey.filled())),
+        )?
+        .label("downstroke (dφ/dt > 0)")
+        .legend(move |(x, y)| Rectangle::new([(x, y - 6), (x + 20, y + 6)], grey.filled()));
+    Ok(())
+}
+
+/// The t/T of the samples of `ts` (t = Δt, …, T) and the intervals in
+/// which the driver angle φ increases (see [`downstrokes`]).
+pub fn cycle_fraction_and_downstrokes(ts: &TimeSeries) -> (Vec<f64>, Vec<(f64, f64)>) {
+    let period = ts.t_s.last().copied().unwrap_or(1.0);
+    let x: Vec<f64> = ts.t_s.iter().map(|t| t / period).collect();
+    let shade = downstrokes(&x, &ts.phi);
+    (x, shade)
+}
+
 /// The t/T intervals in which `phi` increases. The samples are at
 /// t = Δt, …, T; the cycle's periodic start φ(0) = φ(T) is prepended.
-fn downstrokes(x: &[f64], phi: &[f64]) -> Vec<(f64, f64)> {
+pub fn downstrokes(x: &[f64], phi: &[f64]) -> Vec<(f64, f64)> {
     let Some(&last) = phi.last() else {
         return Vec::new();
     };
@@ -207,15 +234,7 @@ fn draw(
         .x_label_formatter(&|v| format!("{v:.1}"))
         .y_label_formatter(&|v| format!("{v:.decimals$}"))
         .draw()?;
-    let grey = BLACK.mix(0.08);
-    chart
-        .draw_series(
-            shade
-                .iter()
-                .map(|&(a, b)| Rectangle::new([(a, lo), (b, hi)], grey.filled())),
-        )?
-        .label("downstroke (dφ/dt > 0)")
-        .legend(move |(x, y)| Rectangle::new([(x, y - 6), (x + 20, y + 6)], grey.filled()));
+    draw_downstrokes(&mut chart, shade, lo..hi)?;
     if lo < 0.0 && hi > 0.0 {
         chart.draw_series(LineSeries::new(
             [(0.0, 0.0), (1.0, 0.0)],

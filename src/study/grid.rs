@@ -5,7 +5,8 @@
 //! Point `i` of an `nx × ny` grid sits at `x[i % nx]`, `y[i / nx]` (rows
 //! along x). A shard `I/N` owns one contiguous block of indices; a task is a
 //! run of consecutive points along x within one row, computed in order by
-//! one thread (the seam for warm starts from the previous point).
+//! one thread. Every point starts from rest (warm starts from the previous
+//! point were measured not to pay: README, Sweeps, Speed).
 
 use std::ops::Range;
 use std::str::FromStr;

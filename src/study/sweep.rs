@@ -177,8 +177,9 @@ pub fn point_result(
 /// first error of `on_point` stops the run and is returned.
 ///
 /// Each task is a run of neighbouring points along x, computed in order
-/// by one thread ([`Grid::tasks`]): the place to start a point from its
-/// predecessor's periodic state once the simulator offers warm starts.
+/// by one thread ([`Grid::tasks`]); every point starts from rest, so its
+/// result does not depend on the order (warm starts from the predecessor
+/// were measured not to pay: `examples/warm_start_saving.rs`).
 pub fn run_points<E: Send>(
     grid: &Grid,
     shard: Shard,
