@@ -619,6 +619,8 @@ fn conclusions(optima: &[Optimum], benchmark: &[SimResult]) -> Res<String> {
         };
         let why = if f_ratio(i_a) < 2.0 {
             format!("Why: k_φ sits just above the primary φ_w resonance, so the spring amplifies the stroke (φ_w/φ = {:.2}) and the driver moves less for the same wing stroke; the wing lags and carries a third harmonic, and the lift is reached with a {:.1}° stroke instead of the rigid optimum's {:.1}°.{energy}{bound}", c.amplitude_deg.phi_w / amp(comp), c.amplitude_deg.phi_w, amp(rigid))
+        } else if f_ratio(i_a) < 3.0 {
+            format!("Why: k_φ lies between the primary and the third-harmonic φ_w resonances (natural frequency {:.1}–{:.1} f): the spring still amplifies the stroke (φ_w/φ = {:.2}), so the driver moves less ({:.1}° against the rigid optimum's {:.1}°) for a {:.1}° wing stroke, and the nearness of 3f gives φ_w a third harmonic of {:.2}°.{energy}{bound}", f_ratio(i_a), f_ratio(i_s), c.amplitude_deg.phi_w / amp(comp), amp(comp), amp(rigid), c.amplitude_deg.phi_w, harmonic_deg(&c.final_cycle.t_s, &c.final_cycle.phi_w, 3))
         } else {
             format!("Why: the best k_φ is stiff (far above the 1f and 3f resonances), φ_w follows φ (φ_w/φ = {:.2}) and the optimum is in effect the rigid one.{energy}", c.amplitude_deg.phi_w / amp(comp))
         };

@@ -1,12 +1,8 @@
 //! The points of a sweep: one or two axes (`VAR=MIN..MAX:N[:log]`), their
-//! grid in a fixed order, the shards of a job array, and the tasks a shard
-//! is split into for the worker threads.
+//! grid in a fixed order, and the shards of a job array.
 //!
 //! Point `i` of an `nx × ny` grid sits at `x[i % nx]`, `y[i / nx]` (rows
-//! along x). A shard `I/N` owns one contiguous block of indices; a task is a
-//! run of consecutive points along x within one row, computed in order by
-//! one thread. Every point starts from rest (warm starts from the previous
-//! point were measured not to pay: README, Sweeps, Speed).
+//! along x). A shard `I/N` owns one contiguous block of indices.
 
 use std::ops::Range;
 use std::str::FromStr;
@@ -288,24 +284,6 @@ impl Grid {
             .map(|(a, i)| a.value(i))
             .collect()
     }
-
-    /// The tasks of `shard` for `threads` workers: runs of consecutive
-    /// points along x within one row, at most about a quarter of a fair
-    /// share long (so the threads stay balanced), in index order.
-    pub fn tasks(&self, shard: Shard, threads: usize) -> Vec<Range<usize>> {
-        let block = shard.points(self.points());
-        let chunk = block.len().div_ceil(threads.clamp(1, 1 << 20) * 4).max(1);
-        let nx = self.nx();
-        let mut tasks = Vec::new();
-        let mut start = block.start;
-        while start < block.end {
-            let row_end = ((start / nx) + 1) * nx;
-            let end = (start + chunk).min(row_end).min(block.end);
-            tasks.push(start..end);
-            start = end;
-        }
-        tasks
-    }
 }
 
 #[cfg(test)]
@@ -407,22 +385,12 @@ mod tests {
     }
 
     #[test]
-    fn tasks_run_along_rows_and_cover_the_shard() {
+    fn points_run_along_rows_and_axes_differ() {
         let x = Axis::parse("--x", "amplitude_deg=30..60:5").unwrap();
         let y = Axis::parse("--y", "frequency_hz=20..30:3").unwrap();
         let grid = Grid::new(x, Some(y)).unwrap();
         assert_eq!(grid.points(), 15);
         assert_eq!(grid.coordinates(7), vec![45.0, 25.0]);
-        // One thread: chunks of ceil(15/4) = 4, split at rows of 5.
-        assert_eq!(
-            grid.tasks(Shard::ALL, 1),
-            vec![0..4, 4..5, 5..9, 9..10, 10..14, 14..15]
-        );
-        let shard = Shard { index: 1, count: 2 };
-        let tasks = grid.tasks(shard, 2);
-        let covered: Vec<usize> = tasks.iter().cloned().flatten().collect();
-        assert_eq!(covered, shard.points(15).collect::<Vec<_>>());
-        assert!(tasks.iter().all(|t| t.start / 5 == (t.end - 1) / 5));
         let same = Axis::parse("--y", "amplitude_deg=1..2:2").unwrap();
         let x = grid.axes[0].clone();
         assert!(Grid::new(x, Some(same))

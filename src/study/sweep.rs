@@ -176,8 +176,9 @@ pub fn point_result(
 /// `on_point` receives each as it completes (in completion order); the
 /// first error of `on_point` stops the run and is returned.
 ///
-/// Each task is a run of neighbouring points along x, computed in order
-/// by one thread ([`Grid::tasks`]); every point starts from rest, so its
+/// Every point is its own task, taken by whichever thread is free (point
+/// costs differ by up to 4× near the resonances, so longer tasks leave a
+/// thread idle at the end), and every point starts from rest, so its
 /// result does not depend on the order (warm starts from the predecessor
 /// were measured not to pay: `examples/warm_start_saving.rs`).
 pub fn run_points<E: Send>(
@@ -195,12 +196,12 @@ pub fn run_points<E: Send>(
             threads,
             reason: e.to_string(),
         })?;
-    let tasks = grid.tasks(shard, threads);
+    let block = shard.points(grid.points());
     Ok(pool.install(|| {
-        tasks.into_par_iter().try_for_each(|task| {
-            task.into_iter()
-                .filter(|&index| !skip(index))
-                .try_for_each(|index| on_point(point(index)))
-        })
+        block
+            .into_par_iter()
+            .with_max_len(1)
+            .filter(|&index| !skip(index))
+            .try_for_each(|index| on_point(point(index)))
     }))
 }
