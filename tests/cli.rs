@@ -190,7 +190,7 @@ fn failed_step_reports_the_last_retry() {
     assert_eq!(run.code, Some(1), "{}", run.stderr);
     assert_eq!(run.stderr.lines().count(), 1, "{}", run.stderr);
     for needle in [
-        "error: simulation failed: Newton-Raphson failed at cycle 1, step ",
+        "error: simulation failed: Newton-Raphson failed at cycle ",
         " of 200 (t = ",
         "steps per cycle tried: 50, 100, 200)",
         ", largest in coordinate ",

@@ -163,6 +163,19 @@ fn one_axis_rows_equal_simulate_and_plots_decode() {
     assert_eq!(d["version"], env!("CARGO_PKG_VERSION"));
 }
 
+/// A Newmark step whose Newton iteration diverges from the previous
+/// shooting cycle's state is retried from the plain extrapolation: on this
+/// small-numerics axis, point 4 (k_α = 6.47e-4) failed at cycle 2 with
+/// "scaled correction 6.5e11 … in phi_w" between neighbours that converge.
+#[test]
+fn a_diverging_step_is_retried_from_the_plain_start() {
+    let text = sweep(&["--x", "k_alpha_nm_per_rad=4e-4..1.5e-3:12:log"]).stdout;
+    assert!(
+        text.lines().next().unwrap().contains("12 points, 0 failed"),
+        "{text}"
+    );
+}
+
 #[test]
 fn stdout_table_and_json_without_out() {
     let args = [

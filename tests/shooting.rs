@@ -306,12 +306,13 @@ fn mixing_converges_to_an_unstable_beetle_orbit() {
 }
 
 /// The same beetle from the default search (shooting, which stalls and
-/// hands its best state to Anderson mixing) reaches a different periodic
-/// state, a stable one: the beetle has at least two orbits, and the
-/// multipliers tell the designer which one the wing would settle on (both
-/// bend beyond the plate model's range, hence `allow_suspect`).
+/// hands its best state to Anderson mixing) reaches the same unstable
+/// orbit, and the multipliers say how it is lost: a complex pair outside
+/// the unit circle (a secondary Hopf, Neimark–Sacker, instability), so the
+/// wing started from rest does not settle on a periodic motion here (plain
+/// marching does not settle within 400 cycles, docs/numerics.md).
 #[test]
-fn default_search_finds_a_stable_beetle_orbit_beside_the_unstable_one() {
+fn default_search_reaches_the_unstable_beetle_orbit_and_says_so() {
     let p = flapopt::test_models::beetle();
     let mut q = p.clone();
     q.numerics.acceleration = Acceleration::Anderson;
@@ -324,8 +325,12 @@ fn default_search_finds_a_stable_beetle_orbit_beside_the_unstable_one() {
         b.stability.max_floquet_modulus
     );
     assert!(a.status.converged && b.status.converged);
-    assert!(a.stability.stable && a.stability.max_floquet_modulus < 0.9);
-    assert!(!b.stability.stable);
-    // Two orbits, not one orbit to two tolerances.
-    assert!((a.mean_lift_n / b.mean_lift_n - 1.0).abs() > 1e-2);
+    assert!(!a.stability.stable && !b.stability.stable);
+    assert!((a.mean_lift_n / b.mean_lift_n - 1.0).abs() < 1e-6);
+    // The leading pair: complex conjugates of modulus 1.33, angle ≈ 139°.
+    let [m0, m1] = [a.stability.multipliers[0], a.stability.multipliers[1]];
+    assert!((m0[0] - m1[0]).abs() < 1e-9 && (m0[1] + m1[1]).abs() < 1e-9);
+    let (modulus, angle) = (m0[0].hypot(m0[1]), m0[1].atan2(m0[0]).abs().to_degrees());
+    assert!((modulus - 1.33).abs() < 0.01, "{modulus}");
+    assert!((angle - 139.0).abs() < 2.0, "{angle}");
 }

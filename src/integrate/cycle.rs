@@ -47,7 +47,9 @@ pub struct Options<'a> {
     /// ẅ_k ≈ ẅ_k,ref + δẅ_k (X(0) − X_ref(0)), is the Newton start of
     /// each step (the default start is [`Newmark::extrapolate`]). Near a
     /// periodic orbit this start is off by O(|ΔX|²), so a step converges in
-    /// about one iteration; only the start changes, not the solution.
+    /// about one iteration; only the start changes, not the solution. A
+    /// step whose Newton iteration fails from its start is solved once more
+    /// from the other one (or from ẅ of the last step) with a fresh matrix.
     pub reference: Option<&'a Marched>,
     /// δẅ at each instant (`Marched::dwdd` of the reference or of an
     /// earlier cycle near it); empty for a zeroth-order start.
@@ -246,10 +248,20 @@ pub fn march(
     let mut jac = None;
     let mut prev = None;
     for k in 1..=steps {
-        let g = guess(k).unwrap_or_else(|| Newmark::extrapolate(&s, prev.as_ref()));
-        let st = nm
-            .step(model, &s, &g, &mut jac, sensitivity, stats)
-            .map_err(err(k))?;
+        let plain = Newmark::extrapolate(&s, prev.as_ref());
+        let g = guess(k).unwrap_or(plain);
+        let st = match nm.step(model, &s, &g, &mut jac, sensitivity, stats) {
+            Ok(st) => st,
+            // Newton diverged from its start: once more from the other
+            // start (the extrapolation, or ẅ of the last step) with a
+            // freshly built matrix; the first failure is the one reported.
+            Err(first) => {
+                jac = None;
+                let other = if g == plain { s.wdd } else { plain };
+                nm.step(model, &s, &other, &mut jac, sensitivity, stats)
+                    .map_err(|_| CycleError { step: k, error: first })?
+            }
+        };
         if let Some(tg) = tan.as_mut() {
             let explicit = nm.predict(&tg.w, &tg.wd, &tg.wdd);
             tg.advance(model, &st, &jac, explicit, nm.coefficients())
