@@ -29,26 +29,34 @@
 //!    and Gaussian around the best points) refined by a compass search on the
 //!    models. The batch is evaluated in parallel.
 //! 4. **Polishing.** After every `ROUNDS_PER_POLISH` batches, the best
-//!    *seed* — a feasible evaluated point with no better one within
-//!    `SEED_RADIUS`, not within `SEED_RADIUS` of an earlier local solve, and
-//!    within `COMPETITIVE` (relative) of the best objective — is polished by
-//!    the trust-region surrogate restricted to the sub-box of half-width
-//!    `POLISH_BOX` around it (so it stays in its basin), for at most
-//!    `polish_evaluations` = 6n evaluations. Each local solve's end point is
+//!    *seed* is polished. Seeds are the successful points of the
+//!    space-filling design and the exploration batches (not those of a local
+//!    solve: it saw them and went elsewhere) with violation ≤
+//!    `NEAR_FEASIBLE` (a nearly feasible point of high objective often lies
+//!    next to a narrow feasible ridge), no better one within `SEED_RADIUS`,
+//!    not within `SEED_RADIUS` of an earlier seed or of a local solve's end
+//!    (unless feasible and better than that end: a better point near a local
+//!    maximum lies in another basin), and within `COMPETITIVE` (relative) of
+//!    the best feasible objective. The trust-region surrogate polishes it
+//!    restricted to the sub-box of half-width `POLISH_BOX` around it (so it
+//!    stays in its basin), for at most `polish_evaluations` = 6n
+//!    evaluations per leg; when its best point ends on a face of the sub-box that is
+//!    not a face of the box (the basin goes on), the sub-box moves there and
+//!    the solve goes on, up to `POLISH_LEGS` legs. Each leg's end point is
 //!    marked: they are the run's alternatives.
 //!
 //! 5. **Final refinement.** The last ⌊B·`FINAL_SHARE`⌋ evaluations go to
 //!    the trust region on the whole box from the best point (Δ₀ = 0.05 of
 //!    the box), which also continues a local solve cut short by its cap.
 //!
-//! Steps 3–4 repeat until B − ⌊B·`FINAL_SHARE`⌋ evaluations are used. A
-//! seed counts as explored when a local solve ended within `SEED_RADIUS`
-//! of it at an objective at least as good (a better point near a local
-//! maximum lies in another basin). Every random choice comes
-//! from `StdRng::seed_from_u64(seed)` and batches are consumed in a fixed
-//! order, so a seed gives the same run on any number of threads.
+//! Steps 3–4 repeat until B − ⌊B·`FINAL_SHARE`⌋ evaluations are used.
+//! Every random choice comes from `StdRng::seed_from_u64(seed)` and batches
+//! are consumed in a fixed order, so a seed gives the same run on any
+//! number of threads.
 
 pub mod rbf;
+
+use std::ops::Range;
 
 use nalgebra::DMatrix;
 use rand::rngs::StdRng;
@@ -75,6 +83,14 @@ const ROUNDS_PER_POLISH: usize = 2;
 pub const SEED_RADIUS: f64 = 0.15;
 /// Seeds worse than the best by more than this share of |f_best| wait.
 pub const COMPETITIVE: f64 = 0.1;
+/// Largest constraint violation of a polishing seed: a nearly feasible
+/// point of high objective often lies next to a feasible ridge.
+pub const NEAR_FEASIBLE: f64 = 0.15;
+/// Legs of one polish: a leg ending on an inner face of its sub-box is
+/// followed by a leg in the sub-box around its end.
+pub const POLISH_LEGS: usize = 3;
+/// Distance (unit coordinates) within which a point lies on a face.
+const FACE_TOL: f64 = 1e-3;
 /// Half-width of a polishing sub-box (unit coordinates).
 pub const POLISH_BOX: f64 = 0.15;
 /// Random candidates per dimension for one infill point.
@@ -98,6 +114,10 @@ impl Solver for GlobalSolver {
             ..SurrogateSolver::default()
         }
         .run(runner)?;
+        let mut tried = Tried {
+            local: std::iter::once(0..runner.used()).collect(),
+            seeds: Vec::new(),
+        };
         if runner.exhausted() {
             return Ok(StopReason::Budget);
         }
@@ -119,8 +139,11 @@ impl Solver for GlobalSolver {
             round += 1;
             if round % ROUNDS_PER_POLISH == 0 && !runner.exhausted() {
                 let marked = runner.local_optima();
-                if let Some(seed) = runner.with_history(|h| seed(h, &bounds, &marked)) {
+                if let Some(seed) = runner.with_history(|h| seed(h, &bounds, &marked, &tried)) {
+                    let from = runner.used();
                     polish(runner, &bounds, &seed)?;
+                    tried.local.push(from..runner.used());
+                    tried.seeds.push(bounds.to_unit(&seed));
                 }
             }
         }
@@ -143,16 +166,41 @@ fn polish_evaluations(n: usize) -> usize {
     6 * n
 }
 
-/// Runs the trust region in the sub-box around `x` (problem coordinates).
-fn polish(runner: &Runner<'_>, bounds: &Bounds, x: &[f64]) -> Result<StopReason, OptError> {
-    let region = bounds.around(x, POLISH_BOX);
-    SurrogateSolver {
-        start: Some(x.to_vec()),
-        initial_radius: Some(0.25 * region.min_range()),
-        region: Some(region),
-        max_used: Some(runner.used() + polish_evaluations(bounds.dim())),
+/// Runs the trust region in the sub-box around `x` (problem coordinates);
+/// while its best point ends on an inner face of the sub-box (the basin
+/// goes on beyond it), re-centres the sub-box there, at most
+/// `POLISH_LEGS` times in all.
+fn polish(runner: &Runner<'_>, bounds: &Bounds, x: &[f64]) -> Result<(), OptError> {
+    let mut x = x.to_vec();
+    for _ in 0..POLISH_LEGS {
+        let region = bounds.around(&x, POLISH_BOX);
+        SurrogateSolver {
+            start: Some(x.clone()),
+            initial_radius: Some(0.25 * region.min_range()),
+            region: Some(region.clone()),
+            max_used: Some(runner.used() + polish_evaluations(bounds.dim())),
+        }
+        .run(runner)?;
+        let Some(end) = runner.with_history(|h| best_in(h, &region)) else {
+            break;
+        };
+        let end = runner.record(end).x;
+        if runner.exhausted() || end == x || !on_inner_face(&end, &region, bounds) {
+            break;
+        }
+        x = end;
     }
-    .run(runner)
+    Ok(())
+}
+
+/// Whether `x` lies on a face of `region` that is not a face of `bounds`.
+fn on_inner_face(x: &[f64], region: &Bounds, bounds: &Bounds) -> bool {
+    (0..x.len()).any(|i| {
+        let tol = FACE_TOL * (bounds.upper[i] - bounds.lower[i]);
+        let low = region.lower[i] > bounds.lower[i] && x[i] - region.lower[i] <= tol;
+        let high = region.upper[i] < bounds.upper[i] && region.upper[i] - x[i] <= tol;
+        low || high
+    })
 }
 
 /// Unit coordinates of every evaluated point.
@@ -356,16 +404,28 @@ fn infill_point(
     Some(u)
 }
 
-/// The best unexplored, competitive seed (problem coordinates).
-fn seed(history: &[Record], bounds: &Bounds, marked: &[usize]) -> Option<Vec<f64>> {
-    let feasible: Vec<(Vec<f64>, f64)> = history
+/// The best unexplored, competitive seed (problem coordinates): a
+/// successful point of violation ≤ `NEAR_FEASIBLE` (see the module docs).
+/// What the local solves have covered.
+struct Tried {
+    /// Evaluations made by local solves (never seeds: a solve saw them).
+    local: Vec<Range<usize>>,
+    /// Seeds polished so far (unit coordinates).
+    seeds: Vec<Vec<f64>>,
+}
+
+fn seed(history: &[Record], bounds: &Bounds, marked: &[usize], tried: &Tried) -> Option<Vec<f64>> {
+    let candidates: Vec<(Vec<f64>, f64, bool)> = history
+        .iter()
+        .enumerate()
+        .filter(|(i, r)| r.violation() <= NEAR_FEASIBLE && !tried.local.iter().any(|l| l.contains(i)))
+        .map(|(_, r)| r)
+        .filter_map(|r| r.objective().map(|f| (bounds.to_unit(&r.x), f, r.is_feasible())))
+        .collect();
+    let best = history
         .iter()
         .filter(|r| r.is_feasible())
-        .filter_map(|r| r.objective().map(|f| (bounds.to_unit(&r.x), f)))
-        .collect();
-    let best = feasible
-        .iter()
-        .map(|p| p.1)
+        .filter_map(Record::objective)
         .fold(f64::NEG_INFINITY, f64::max);
     let explored: Vec<(Vec<f64>, f64)> = marked
         .iter()
@@ -374,17 +434,17 @@ fn seed(history: &[Record], bounds: &Bounds, marked: &[usize]) -> Option<Vec<f64
             (bounds.to_unit(&history[i].x), f)
         })
         .collect();
-    let (i, _) = argmin(&feasible, |(u, f)| {
-        let isolated = !feasible
+    let (i, _) = argmin(&candidates, |(u, f, feasible)| {
+        let isolated = !candidates
             .iter()
-            .any(|(v, g)| g > f && distance(u, v) < SEED_RADIUS);
-        // A local solve ends at a local maximum: a better point near it
-        // lies in another basin.
-        let fresh = explored
-            .iter()
-            .all(|(e, fe)| distance(u, e) >= SEED_RADIUS || (f > fe && distance(u, e) > 1e-3));
-        let competitive = *f >= best - COMPETITIVE * best.abs();
+            .any(|(v, g, _)| g > f && distance(u, v) < SEED_RADIUS);
+        // A local solve ends at a local maximum: a better feasible point
+        // near it lies in another basin (a better infeasible one need not).
+        let fresh = explored.iter().all(|(e, fe)| {
+            distance(u, e) >= SEED_RADIUS || (*feasible && f > fe && distance(u, e) > 1e-3)
+        }) && nearest(u, &tried.seeds) >= SEED_RADIUS;
+        let competitive = best == f64::NEG_INFINITY || *f >= best - COMPETITIVE * best.abs();
         (isolated && fresh && competitive).then_some(-f)
     })?;
-    Some(bounds.from_unit(&feasible[i].0))
+    Some(bounds.from_unit(&candidates[i].0))
 }

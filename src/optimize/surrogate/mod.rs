@@ -288,10 +288,13 @@ impl Run<'_, '_> {
         (d.norm() > 0.0).then(|| &md.xk + d)
     }
 
-    /// Evaluates `x`; returns `None` if the budget is spent.
+    /// Evaluates `x` projected onto the region (the step solver meets the
+    /// bounds only to its tolerance, and a point just outside a sub-box
+    /// would be invisible to the models: the same step again and again);
+    /// returns `None` if the budget is spent.
     fn evaluate(&self, x: &DVector<f64>) -> Option<(usize, bool)> {
         let before = self.eval.used();
-        let i = self.eval.evaluate(x.as_slice())?;
+        let i = self.eval.evaluate(&self.region.project(x.as_slice()))?;
         Some((i, self.eval.used() > before))
     }
 
@@ -387,7 +390,7 @@ impl Run<'_, '_> {
 
     /// Evaluates `y` (to enrich the models); stops if the budget is spent.
     fn probe(&self, y: &[f64]) -> Next {
-        match self.eval.evaluate(y) {
+        match self.eval.evaluate(&self.region.project(y)) {
             None => Next::Stop(StopReason::Budget),
             Some(_) => Next::Continue,
         }
