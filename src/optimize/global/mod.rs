@@ -27,7 +27,10 @@
 //!    already chosen point (COBRA's distance-requirement cycle: large ρ
 //!    explores, small ρ exploits), found on seeded random candidates (uniform
 //!    and Gaussian around the best points) refined by a compass search on the
-//!    models. The batch is evaluated in parallel.
+//!    models. Once the evaluated points fill the box so that no candidate is
+//!    ρ away from all of them, ρ drops to `GAP_SHARE` of the widest such
+//!    distance (otherwise the exploring point would silently vanish from
+//!    every later batch). The batch is evaluated in parallel.
 //! 4. **Polishing.** After every `ROUNDS_PER_POLISH` batches, the best
 //!    *seed* is polished. Seeds are the successful points of the
 //!    space-filling design and the exploration batches (not those of a local
@@ -76,6 +79,9 @@ pub const LOCAL_SHARE: f64 = 0.35;
 const LHS_TRIES: usize = 20;
 /// Distance requirements of one batch, times √n (unit coordinates).
 pub const DISTANCES: [f64; 3] = [0.3, 0.05, 0.01];
+/// When no candidate meets a distance requirement ρ, ρ drops to this share
+/// of the largest distance of a candidate from the evaluated points.
+pub const GAP_SHARE: f64 = 0.5;
 /// Exploration batches between two polishing decisions.
 const ROUNDS_PER_POLISH: usize = 2;
 /// No better point within this unit distance makes a point a seed; a seed
@@ -377,6 +383,14 @@ fn infill_point(
                 .collect(),
         );
     }
+    // Late in a run no candidate may lie ρ from every point: then the
+    // requirement drops to `GAP_SHARE` of the widest gap among them, so
+    // the exploring point of a batch is never lost.
+    let widest = candidates
+        .iter()
+        .map(|u| nearest(u, taken))
+        .fold(0.0, f64::max);
+    let rho = rho.min(GAP_SHARE * widest);
     let allowed = |u: &[f64]| nearest(u, taken) >= rho;
     let (i, _) = argmin(&candidates, |u| allowed(u).then(|| models.score(u)))?;
     // Compass search on the models from the best candidate.
