@@ -9,9 +9,11 @@
 //!   region's local solve, so it reaches 1e-4 within twice the surrogate
 //!   method's evaluations (the target), measured here for both.
 //! - The wing (hawkmoth benchmark, small numerics 10 strips × 100 steps per
-//!   cycle, net power, min lift 0.02 N, the shipped box): two seeds end
+//!   cycle, min lift 0.02 N, the shipped box): with net power two seeds end
 //!   within 1 % PL of each other in 100 evaluations, and one seed gives the
-//!   same history on 1 and 2 threads.
+//!   same history on 1 and 2 threads; with positive power seed 1 reaches
+//!   1 % of the best PL of the positive benchmark (not every seed does:
+//!   docs/optimizers.md).
 
 use flapopt::io::problem::HAWKMOTH_BENCHMARK;
 use flapopt::io::{parse_overrides, ProblemFile};
@@ -96,18 +98,23 @@ fn global_is_within_twice_the_surrogate_on_hock_schittkowski() {
     }
 }
 
-/// The wing problem with small numerics and net power.
-fn wing() -> flapopt::design::WingDesign {
-    let sets = parse_overrides(&["numerics.strips=10", "numerics.steps_per_cycle=100"])
-        .expect("overrides parse");
+/// The wing problem with small numerics and the given power convention.
+fn wing(power: &str) -> flapopt::design::WingDesign {
+    let power = format!("optimize.power={power}");
+    let sets = parse_overrides(&[
+        "numerics.strips=10",
+        "numerics.steps_per_cycle=100",
+        power.as_str(),
+    ])
+    .expect("overrides parse");
     ProblemFile::from_toml(HAWKMOTH_BENCHMARK, "benchmark", &sets)
         .expect("benchmark")
         .design(None)
         .expect("design")
 }
 
-fn wing_run(seed: u64, budget: usize) -> OptResult {
-    let d = wing();
+fn wing_run(power: &str, seed: u64, budget: usize) -> OptResult {
+    let d = wing(power);
     let s = Settings {
         method: Method::Global,
         budget,
@@ -123,7 +130,7 @@ fn wing_answer_does_not_depend_on_the_seed() {
     let pl: Vec<f64> = [1, 2]
         .iter()
         .map(|&seed| {
-            let r = wing_run(seed, 100);
+            let r = wing_run("net", seed, 100);
             assert!(r.evaluations <= 100);
             r.best_record()
                 .and_then(|b| b.objective())
@@ -136,6 +143,25 @@ fn wing_answer_does_not_depend_on_the_seed() {
     }
 }
 
+/// Best PL with positive power on small numerics: the best of every run of
+/// `cargo run --release --example optimize_benchmark -- --small --power
+/// positive` (docs/optimize_benchmark_small_positive.md), at k_φ on its
+/// lower bound 3e-3 N·m/rad, amplitude ≈ 41°.
+const POSITIVE_BEST_PL: f64 = 0.21975;
+
+#[test]
+fn positive_power_seed_1_leaves_the_stiff_basin() {
+    // Seed 1 used to stay in the stiff-k_φ basin (PL 0.2034, k_φ ≈ 0.22)
+    // until the exploring point kept its place in late batches.
+    let r = wing_run("positive", 1, 100);
+    let best = r.best_record().expect("a feasible design");
+    let pl = best.objective().expect("feasible");
+    assert!(
+        pl >= 0.99 * POSITIVE_BEST_PL,
+        "PL {pl} < 0.99 × {POSITIVE_BEST_PL}"
+    );
+}
+
 #[test]
 fn same_seed_same_run_on_any_thread_count() {
     let on = |threads: usize| {
@@ -143,7 +169,7 @@ fn same_seed_same_run_on_any_thread_count() {
             .num_threads(threads)
             .build()
             .expect("pool")
-            .install(|| wing_run(3, 40))
+            .install(|| wing_run("net", 3, 40))
     };
     let (a, b) = (on(1), on(2));
     assert_eq!(a.history, b.history);
