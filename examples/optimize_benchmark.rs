@@ -10,8 +10,8 @@
 //! (or FILE). `--quick` uses reduced numerics (12 strips, 200 steps per
 //! cycle) instead of the file's (50, 400); its table is kept in
 //! `docs/optimize_benchmark_quick.md` (`-- --quick --out` that file). The
-//! full run took 40 min on the shared 2-core machine (load ≈ 4; failing
-//! designs run all 200 cycles and dominate PSO's time), `--quick` 5 min.
+//! full run with `--seeds 5` took 6 min 44 s on the shared 2-core machine
+//! (load 1.4–3.6, Newton-shooting simulator), `--small` 2.3–2.7 min.
 //! `--small` uses 10 strips and 100 steps per cycle (the tests' numerics);
 //! `--power positive` sets `optimize.power`; the global method runs with
 //! seeds 1..=N (`--seeds`, default 5), the others with seed 1, and the
