@@ -558,7 +558,9 @@ mod tests {
     use super::*;
     use std::sync::atomic::{AtomicUsize, Ordering};
 
-    struct Square(AtomicUsize);
+    /// −x² subject to x ≤ 0 on [−1, 1], NaN above 0.5; counts its calls
+    /// and, when the flag is set, takes 100 ms at x = 0.
+    struct Square(AtomicUsize, bool);
 
     impl ConstrainedProblem for Square {
         type Error = String;
@@ -573,6 +575,9 @@ mod tests {
         }
         fn evaluate(&self, x: &[f64]) -> Result<Evaluation, String> {
             self.0.fetch_add(1, Ordering::SeqCst);
+            if self.1 && x[0] == 0.0 {
+                std::thread::sleep(std::time::Duration::from_millis(100));
+            }
             if x[0] > 0.5 {
                 return Ok(Evaluation {
                     objective: f64::NAN,
@@ -588,7 +593,7 @@ mod tests {
 
     #[test]
     fn batches_dedupe_project_and_respect_the_budget() {
-        let p = Square(AtomicUsize::new(0));
+        let p = Square(AtomicUsize::new(0), false);
         let settings = Settings {
             budget: 3,
             ..Settings::default()
@@ -625,7 +630,7 @@ mod tests {
             budget: 12,
             ..Settings::default()
         };
-        let p = Square(AtomicUsize::new(0));
+        let p = Square(AtomicUsize::new(0), false);
         let full = Runner::new(&p, &settings).expect("valid").run().expect("runs");
         let n = full.evaluations;
         assert!(n > 5, "{n} evaluations");
@@ -634,7 +639,7 @@ mod tests {
             .iter()
             .map(|r| (r.x.clone(), r.outcome.clone()))
             .collect();
-        let q = Square(AtomicUsize::new(0));
+        let q = Square(AtomicUsize::new(0), false);
         let resumed = Runner::new(&q, &settings)
             .expect("valid")
             .replay(recorded)
@@ -650,7 +655,7 @@ mod tests {
     /// After a stop, the points of a batch not started yet are left out.
     #[test]
     fn a_stop_leaves_out_the_rest_of_the_batch() {
-        let p = Square(AtomicUsize::new(0));
+        let p = Square(AtomicUsize::new(0), false);
         let settings = Settings {
             budget: 10,
             ..Settings::default()
@@ -676,30 +681,7 @@ mod tests {
     /// ends with every finished evaluation in the history, and no hole.
     #[test]
     fn a_stop_keeps_every_finished_evaluation() {
-        struct SlowFirst(AtomicUsize);
-        impl ConstrainedProblem for SlowFirst {
-            type Error = String;
-            fn dimension(&self) -> usize {
-                1
-            }
-            fn bounds(&self) -> (Vec<f64>, Vec<f64>) {
-                (vec![-1.0], vec![1.0])
-            }
-            fn num_constraints(&self) -> usize {
-                0
-            }
-            fn evaluate(&self, x: &[f64]) -> Result<Evaluation, String> {
-                self.0.fetch_add(1, Ordering::SeqCst);
-                if x[0] == 0.0 {
-                    std::thread::sleep(std::time::Duration::from_millis(100));
-                }
-                Ok(Evaluation {
-                    objective: x[0],
-                    constraints: vec![],
-                })
-            }
-        }
-        let p = SlowFirst(AtomicUsize::new(0));
+        let p = Square(AtomicUsize::new(0), true);
         let settings = Settings {
             budget: 10,
             ..Settings::default()
