@@ -418,9 +418,7 @@ fn infill_point(
     Some(u)
 }
 
-/// The best unexplored, competitive seed (problem coordinates): a
-/// successful point of violation ≤ `NEAR_FEASIBLE` (see the module docs).
-/// What the local solves have covered.
+/// What the local solves and polishes have covered.
 struct Tried {
     /// Evaluations made by local solves (never seeds: a solve saw them).
     local: Vec<Range<usize>>,
@@ -428,6 +426,8 @@ struct Tried {
     seeds: Vec<Vec<f64>>,
 }
 
+/// The best unexplored, competitive seed (problem coordinates): a
+/// successful point of violation ≤ `NEAR_FEASIBLE` (see the module docs).
 fn seed(history: &[Record], bounds: &Bounds, marked: &[usize], tried: &Tried) -> Option<Vec<f64>> {
     let candidates: Vec<(Vec<f64>, f64, bool)> = history
         .iter()
