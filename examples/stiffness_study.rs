@@ -494,12 +494,15 @@ fn panel(
     let (lo, hi) = ys.fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), y| {
         (l.min(y), h.max(y))
     });
-    let pad = 0.08 * (hi - lo).max(1e-12);
+    // Headroom above the data for the legend (upper right), so it never
+    // hides a curve, as in the `simulate --plot` pictures.
+    let span = (hi - lo).max(1e-12);
+    let y = (lo - 0.08 * span)..(hi + 0.6 * span);
     let mut chart = ChartBuilder::on(area)
         .margin(10)
         .x_label_area_size(40)
         .y_label_area_size(80)
-        .build_cartesian_2d(0f64..1.0, (lo - pad)..(hi + pad))?;
+        .build_cartesian_2d(0f64..1.0, y.clone())?;
     chart
         .configure_mesh()
         .x_desc("t/T")
@@ -507,7 +510,7 @@ fn panel(
         .label_style((FAMILY, 14))
         .axis_desc_style((FAMILY, 16))
         .draw()?;
-    draw_downstrokes(&mut chart, shade, (lo - pad)..(hi + pad))?;
+    draw_downstrokes(&mut chart, shade, y)?;
     for (name, c, dashed, pts) in series {
         let style = c.stroke_width(if *dashed { 1 } else { 3 });
         let drawn = match dashed {
