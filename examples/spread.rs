@@ -46,16 +46,20 @@ fn main() {
         p.thorax.k_phi_nm_per_rad = kp;
         p.drive.amplitude_deg = amp;
         let tag = format!("{:?} ka={ka:e} kp={kp:e} amp={amp}", p.thorax.model);
-        match flapopt::simulate(&p) {
+        let t = std::time::Instant::now();
+        let r = flapopt::simulate(&p);
+        let tag = format!("{tag} [{:.0} ms]", t.elapsed().as_secs_f64() * 1e3);
+        match r {
             Ok(r) => println!(
-                "{tag}: L={:.15e} P={:.15e} cycles={} spc={} steps={} newton={} res={}",
+                "{tag}: L={:.15e} P={:.15e} cycles={} spc={} steps={} newton={} res={} jac={}",
                 r.mean_lift_n,
                 r.mean_power_w,
                 r.cycles,
                 r.stats.steps_per_cycle,
                 r.stats.steps,
                 r.stats.newton_iterations,
-                r.stats.residual_evaluations
+                r.stats.residual_evaluations,
+                r.stats.jacobians
             ),
             Err(e) => println!("{tag}: ERR {e}"),
         }

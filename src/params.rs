@@ -137,6 +137,17 @@ pub enum Acceleration {
     Shooting,
 }
 
+impl Acceleration {
+    /// The name in problem files and outputs.
+    pub fn name(self) -> &'static str {
+        match self {
+            Acceleration::None => "none",
+            Acceleration::Anderson => "anderson",
+            Acceleration::Shooting => "shooting",
+        }
+    }
+}
+
 /// Discretisation and solver settings (`Default`: the documented defaults).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]

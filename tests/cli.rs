@@ -181,19 +181,31 @@ fn override_reaches_the_field_it_names() {
     );
 }
 
-/// A step that fails at every refinement reports the last attempt (the
-/// finest, 4× the steps), where it failed, in which coordinate, and every
-/// attempt tried.
+/// Where no solver finds a periodic state (k_φ 3e-3 at 80°, near the
+/// primary φ_w resonance), the one-line error gives the requested solver's
+/// failure, each fallback from rest (at the 4× steps per cycle the
+/// requested solver's retries ended at) and the verdict.
 #[test]
-fn failed_step_reports_the_last_retry() {
-    let run = flapopt(&["simulate", "--set", "numerics.steps_per_cycle=50"]);
+fn failed_search_reports_every_solver_and_a_verdict() {
+    let run = flapopt(&[
+        "simulate",
+        "--set",
+        "thorax.k_phi_nm_per_rad=3e-3",
+        "--set",
+        "drive.amplitude_deg=80",
+        "--set",
+        "numerics.strips=10",
+        "--set",
+        "numerics.steps_per_cycle=100",
+    ]);
     assert_eq!(run.code, Some(1), "{}", run.stderr);
     assert_eq!(run.stderr.lines().count(), 1, "{}", run.stderr);
     for needle in [
-        "error: simulation failed: Newton-Raphson failed at cycle ",
-        " of 200 (t = ",
-        "steps per cycle tried: 50, 100, 200)",
-        ", largest in coordinate ",
+        "error: simulation failed: no periodic state: shooting: ",
+        "; anderson from rest: Newton-Raphson failed at cycle ",
+        " of 400 (t = ",
+        "; none from rest: ",
+        "; verdict: ",
     ] {
         assert!(
             run.stderr.contains(needle),

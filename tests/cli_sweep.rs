@@ -176,6 +176,46 @@ fn a_diverging_step_is_retried_from_the_plain_start() {
     );
 }
 
+/// The corner of the shipped `[optimize]` box where the grid of issue 8
+/// failed (k_φ 3e-3..4.4e-3 at 60–80°, near the primary φ_w resonance):
+/// every point either has a periodic state, stable or not, or an error that
+/// names every solver tried and the verdict on what plain marching from
+/// rest does; no bare "no periodic state" is left.
+#[test]
+fn the_failing_corner_is_solved_or_explained() {
+    let args = [
+        "--x",
+        "k_phi_nm_per_rad=3e-3..4.4e-3:4:log",
+        "--y",
+        "amplitude_deg=60..80:5",
+        "--format",
+        "json",
+    ];
+    let rows: serde_json::Value = serde_json::from_str(&sweep(&args).stdout).unwrap();
+    let rows = rows.as_array().unwrap();
+    assert_eq!(rows.len(), 20);
+    let mut failed = 0;
+    for r in rows {
+        match r["error"].as_str() {
+            // `stable` is 1 or 0 in the rows.
+            None => assert!(matches!(r["stable"].as_u64(), Some(0 | 1)), "{r}"),
+            Some(e) => {
+                failed += 1;
+                for needle in [
+                    "shooting: ",
+                    "anderson from rest: ",
+                    "none from rest: ",
+                    "verdict: ",
+                ] {
+                    assert!(e.contains(needle), "`{needle}` not in {e}");
+                }
+            }
+        }
+    }
+    // Most of the corner has an orbit (the failures are at 75–80°).
+    assert!(failed <= 6, "{failed} of 20 failed");
+}
+
 #[test]
 fn stdout_table_and_json_without_out() {
     let args = [
@@ -229,7 +269,7 @@ fn failed_points_are_rows_with_errors_and_grey_on_maps() {
             failed
                 .last()
                 .unwrap()
-                .starts_with("no periodic state within "),
+                .contains("no periodic state within 2 cycles"),
             "{failed:?}"
         );
     }

@@ -306,13 +306,18 @@ fn mixing_converges_to_an_unstable_beetle_orbit() {
 }
 
 /// The same beetle from the default search (shooting, which stalls and
-/// hands its best state to Anderson mixing) reaches the same unstable
-/// orbit, and the multipliers say how it is lost: a complex pair outside
-/// the unit circle (a secondary Hopf, Neimark–Sacker, instability), so the
-/// wing started from rest does not settle on a periodic motion here (plain
-/// marching does not settle within 400 cycles, docs/numerics.md).
+/// hands its best state to Anderson mixing) also ends on an unstable
+/// periodic orbit, and says so. The beetle has more than one: the default
+/// search lands on L̄ 0.0422 N with a real leading multiplier 3.37 (a
+/// saddle), Anderson mixing from rest on L̄ 0.0425 N with a complex pair of
+/// modulus 1.33, angle ≈ 139° (a secondary Hopf, Neimark–Sacker,
+/// instability). Either way the wing
+/// started from rest does not settle on a periodic motion here (plain
+/// marching does not settle within 400 cycles, docs/numerics.md). Each
+/// orbit is a fixed point of the cycle map: Anderson mixing started from
+/// it stays on it.
 #[test]
-fn default_search_reaches_the_unstable_beetle_orbit_and_says_so() {
+fn default_search_reaches_an_unstable_beetle_orbit_and_says_so() {
     let p = flapopt::test_models::beetle();
     let mut q = p.clone();
     q.numerics.acceleration = Acceleration::Anderson;
@@ -324,11 +329,15 @@ fn default_search_reaches_the_unstable_beetle_orbit_and_says_so() {
         b.mean_lift_n,
         b.stability.max_floquet_modulus
     );
-    assert!(a.status.converged && b.status.converged);
-    assert!(!a.stability.stable && !b.stability.stable);
-    assert!((a.mean_lift_n / b.mean_lift_n - 1.0).abs() < 1e-6);
-    // The leading pair: complex conjugates of modulus 1.33, angle ≈ 139°.
-    let [m0, m1] = [a.stability.multipliers[0], a.stability.multipliers[1]];
+    for r in [&a, &b] {
+        assert!(r.status.converged && !r.stability.stable);
+        assert!(r.stability.max_floquet_modulus > 1.2);
+        let again = simulate_from(&q, &r.periodic_state).unwrap();
+        assert!((again.mean_lift_n / r.mean_lift_n - 1.0).abs() < 1e-6);
+        assert!(again.cycles <= 3, "{}", again.cycles);
+    }
+    // Anderson's orbit: a complex leading pair, lost by oscillation.
+    let [m0, m1] = [b.stability.multipliers[0], b.stability.multipliers[1]];
     assert!((m0[0] - m1[0]).abs() < 1e-9 && (m0[1] + m1[1]).abs() < 1e-9);
     let (modulus, angle) = (m0[0].hypot(m0[1]), m0[1].atan2(m0[0]).abs().to_degrees());
     assert!((modulus - 1.33).abs() < 0.01, "{modulus}");

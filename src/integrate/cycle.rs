@@ -43,17 +43,21 @@ pub struct Options<'a> {
     /// Propagate the tangents: the monodromy matrix and each step's δẅ.
     pub sensitivity: bool,
     /// An earlier cycle of the same model and step count whose ẅ at each
-    /// instant, corrected to first order by the tangents δẅ,
-    /// ẅ_k ≈ ẅ_k,ref + δẅ_k (X(0) − X_ref(0)), is the Newton start of
-    /// each step (the default start is [`Newmark::extrapolate`]). Near a
-    /// periodic orbit this start is off by O(|ΔX|²), so a step converges in
-    /// about one iteration; only the start changes, not the solution. A
-    /// step whose Newton iteration fails from its start is solved once more
-    /// from the other one (or from ẅ of the last step) with a fresh matrix.
+    /// instant, corrected to first order by the step sensitivities L_k,
+    /// ẅ_k ≈ ẅ_k,ref + L_k (p_k − p_k,ref), is the Newton start of each
+    /// step, with p_k = (w_p, ẇ_p) the explicit Newmark part of the step
+    /// (known before it is solved; the default start is
+    /// [`Newmark::extrapolate`]). The start is off by O(|p − p_ref|²),
+    /// whatever made the two cycles differ (their start states or the
+    /// Newton errors of earlier steps), so near a periodic orbit a step
+    /// converges in one iteration; only the start changes, not the
+    /// solution. A step whose Newton iteration fails from its start is
+    /// solved once more from the other one (or from ẅ of the last step)
+    /// with a fresh matrix.
     pub reference: Option<&'a Marched>,
-    /// δẅ at each instant (`Marched::dwdd` of the reference or of an
-    /// earlier cycle near it); empty for a zeroth-order start.
-    pub tangents: &'a [Sens],
+    /// L_k = ∂ẅ_k/∂p_k at each instant (`Marched::local` of the reference
+    /// or of an earlier cycle near it); empty for a zeroth-order start.
+    pub local: &'a [Sens],
 }
 
 impl Options<'_> {
@@ -80,8 +84,9 @@ pub struct Marched {
     pub end: State,
     pub states: Vec<State>,
     pub monodromy: Option<Monodromy>,
-    /// δẅ at t = 0, Δt, …, T (empty without sensitivities).
-    pub dwdd: Vec<Sens>,
+    /// The step sensitivities L_k = ∂ẅ_k/∂(w_p, ẇ_p) = −S⁻¹ (∂f/∂w, ∂f/∂ẇ)
+    /// at t = 0, Δt, …, T (empty without sensitivities).
+    pub local: Vec<Sens>,
 }
 
 impl Marched {
@@ -102,24 +107,27 @@ impl Marched {
         }
     }
 
-    /// The Newton start at instant k (0 = the cycle start) of a cycle from
-    /// X(0) = `dx` + this cycle's start, when this cycle is its reference.
-    fn guess(&self, k: usize, tangents: &[Sens], dx: &nalgebra::SVector<f64, NX>) -> DofVec {
-        let wdd = if k == 0 {
-            self.start.wdd
-        } else {
-            self.states[k - 1].wdd
-        };
-        match tangents.get(k) {
-            Some(d) => wdd + d * dx,
-            None => wdd,
+    /// The Newton start at instant k (0 = the cycle start) of a step whose
+    /// explicit part is p = (w_p, ẇ_p) (coefficients c of ẅ₊ in w₊ and
+    /// ẇ₊), when this cycle is its reference.
+    fn guess(&self, k: usize, local: &[Sens], (wp, vp): (&DofVec, &DofVec), c: (f64, f64)) -> DofVec {
+        let s = if k == 0 { &self.start } else { &self.states[k - 1] };
+        match local.get(k) {
+            Some(l) => {
+                // The reference's explicit part, from w₊ = w_p + c_q ẅ₊.
+                let dw = wp - (s.w - s.wdd * c.0);
+                let dv = vp - (s.wd - s.wdd * c.1);
+                let dp = nalgebra::SVector::<f64, NX>::from_fn(|i, _| {
+                    if i < NDOF {
+                        dw[i]
+                    } else {
+                        dv[i - NDOF]
+                    }
+                });
+                s.wdd + l * dp
+            }
+            None => s.wdd,
         }
-    }
-
-    /// X(0) − this cycle's X(0).
-    fn offset(&self, w0: &DofVec, wd0: &DofVec) -> nalgebra::SVector<f64, NX> {
-        let (dw, dwd) = (w0 - self.start.w, wd0 - self.start.wd);
-        nalgebra::SVector::from_fn(|i, _| if i < NDOF { dw[i] } else { dwd[i - NDOF] })
     }
 }
 
@@ -173,6 +181,8 @@ impl Tangents {
 
     /// Solve S δẅ = −(f_w δw_p + f_ẇ δẇ_p) and complete the step with
     /// coefficients (c_q, c_v) (zero for the start, where δw = δw_p).
+    /// Returns the step sensitivity L = −S⁻¹ (f_w, f_ẇ) (δẅ = L (δw_p,
+    /// δẇ_p), solved apart so the monodromy keeps its own rounding).
     fn advance(
         &mut self,
         model: &Model,
@@ -180,17 +190,23 @@ impl Tangents {
         jac: &Option<Jacobian>,
         (wp, vp): (Sens, Sens),
         (c_q, c_v): (f64, f64),
-    ) -> Option<()> {
+    ) -> Option<Sens> {
         let t = step.tangent.as_ref()?;
+        let jac = jac.as_ref()?;
+        let mut f = Sens::zeros();
+        f.fixed_columns_mut::<NDOF>(0).copy_from(&-t.f_w);
+        f.fixed_columns_mut::<NDOF>(NDOF).copy_from(&-t.f_wd);
         let mut rhs = -(t.f_w * wp + t.f_wd * vp);
         if model.is_rigid() {
+            f.row_mut(dof::PHI_W).fill(0.0);
             rhs.row_mut(dof::PHI_W).fill(0.0);
         }
-        let a = jac.as_ref()?.solve_many(&rhs)?;
+        let l = jac.solve_many(&f)?;
+        let a = jac.solve_many(&rhs)?;
         self.w = wp + a * c_q;
         self.wd = vp + a * c_v;
         self.wdd = a;
-        Some(())
+        Some(l)
     }
 
     fn monodromy(&self) -> Monodromy {
@@ -217,31 +233,27 @@ pub fn march(
     };
     let sensitivity = opts.sensitivity;
     let reference = opts.reference.filter(|r| r.states.len() == steps);
-    let dx = reference.map(|r| r.offset(w0, wd0));
-    let guess = |k: usize| {
-        reference
-            .zip(dx.as_ref())
-            .map(|(r, dx)| r.guess(k, opts.tangents, dx))
-    };
+    let guess = |k: usize, p: (&DofVec, &DofVec), c| reference.map(|r| r.guess(k, opts.local, p, c));
     let mut j0 = None;
     let first = nm
         .initial(
             model,
             0.0,
             (w0, wd0),
-            &guess(0).unwrap_or_else(DofVec::zeros),
+            &guess(0, (w0, wd0), (0.0, 0.0)).unwrap_or_else(DofVec::zeros),
             &mut j0,
             sensitivity,
             stats,
         )
         .map_err(err(0))?;
     let mut tan = sensitivity.then(|| Tangents::start(model));
-    let mut dwdd = Vec::with_capacity(if sensitivity { steps + 1 } else { 0 });
+    let mut local = Vec::with_capacity(if sensitivity { steps + 1 } else { 0 });
     if let Some(tg) = tan.as_mut() {
         let (w, wd) = (tg.w, tg.wd);
-        tg.advance(model, &first, &j0, (w, wd), (0.0, 0.0))
-            .ok_or(singular(0))?;
-        dwdd.push(tg.wdd);
+        local.push(
+            tg.advance(model, &first, &j0, (w, wd), (0.0, 0.0))
+                .ok_or(singular(0))?,
+        );
     }
     let mut s = first.state;
     let mut states = Vec::with_capacity(steps);
@@ -249,7 +261,8 @@ pub fn march(
     let mut prev = None;
     for k in 1..=steps {
         let plain = Newmark::extrapolate(&s, prev.as_ref());
-        let g = guess(k).unwrap_or(plain);
+        let (wp, vp) = nm.predict(&s.w, &s.wd, &s.wdd);
+        let g = guess(k, (&wp, &vp), nm.coefficients()).unwrap_or(plain);
         let st = match nm.step(model, &s, &g, &mut jac, sensitivity, stats) {
             Ok(st) => st,
             // Newton diverged from its start: once more from the other
@@ -264,9 +277,10 @@ pub fn march(
         };
         if let Some(tg) = tan.as_mut() {
             let explicit = nm.predict(&tg.w, &tg.wd, &tg.wdd);
-            tg.advance(model, &st, &jac, explicit, nm.coefficients())
-                .ok_or(singular(k))?;
-            dwdd.push(tg.wdd);
+            local.push(
+                tg.advance(model, &st, &jac, explicit, nm.coefficients())
+                    .ok_or(singular(k))?,
+            );
         }
         prev = Some(s.wdd);
         states.push(st.state);
@@ -277,6 +291,6 @@ pub fn march(
         end: s,
         states,
         monodromy: tan.map(|t| t.monodromy()),
-        dwdd,
+        local,
     })
 }

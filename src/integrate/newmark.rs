@@ -122,6 +122,19 @@ impl Newmark {
         }
     }
 
+    /// The same rule with γ > ½ and β = (γ + ½)²/4: unconditionally stable
+    /// and dissipative (Hughes, The Finite Element Method, §9.1), first-order
+    /// accurate; it damps modes with ωΔt ≳ 1 within a few steps and the
+    /// drive-frequency motion (ωΔt ≈ 2π/N) by a damping ratio of only about
+    /// (γ − ½)·π/N.
+    pub fn dissipative(self, gamma: f64) -> Newmark {
+        Newmark {
+            gamma,
+            beta: 0.25 * (gamma + 0.5) * (gamma + 0.5),
+            ..self
+        }
+    }
+
     /// The coordinate of the largest scaled entry of x.
     fn largest(&self, x: &DofVec) -> usize {
         (0..NDOF)

@@ -4,17 +4,25 @@
 //! ‖Φ(X) − X‖∞ ≤ tol.
 //!
 //! Three solvers ([`Acceleration`]), all integrating the same equations with
-//! the same Newmark steps (only the start state of each cycle differs):
+//! the same Newmark steps (only the start state of each cycle differs; the
+//! shooting's predictor cycles excepted, see below):
 //!
 //! - `shooting` (default): Newton's method on G(X) = Φ(X) − X with the
 //!   monodromy matrix M = ∂Φ/∂X from tangent propagation
 //!   ([`super::cycle::run`] with [`super::cycle::Options::with_monodromy`]):
-//!   (M − I) ΔX = −G(X). A few plain cycles from rest predict X; the Newton
+//!   (M − I) ΔX = −G(X). [`PREDICTOR_CYCLES`] cycles from rest predict X,
+//!   marched with the dissipative Newmark rule γ = [`PREDICTOR_GAMMA`]:
+//!   it damps the start-up ringing of the stiff plate modes (ωΔt of 1–3,
+//!   undamped by the average-acceleration rule), which otherwise costs
+//!   ~6 Newton iterations per step and leaves the predicted X far from
+//!   periodic; no reported cycle is marched with it. The Newton
 //!   step is limited to a trust radius that halves when a step fails to
 //!   reduce ‖G‖∞ and doubles after a good one; M is reused over cycles
 //!   (chord iterations) while ‖G‖ contracts by [`CHORD_RATIO`] per cycle,
 //!   and rebuilt otherwise. Each shooting cycle starts its steps' Newton
-//!   iterations from the previous cycle corrected by the tangents, and a
+//!   iterations from the previous cycle corrected by the step
+//!   sensitivities of the last monodromy cycle
+//!   ([`super::cycle::Options::reference`]), and a
 //!   cycle that only steers the search is solved to a tolerance
 //!   proportional to the mismatch (`INEXACT_FACTOR`); the cycle expected
 //!   to converge is solved to full accuracy and run with its monodromy
@@ -52,13 +60,21 @@ const STALL_CYCLES: usize = 8;
 /// Plain cycles marched after a stall, before mixing resumes.
 const PLAIN_CYCLES: usize = 4;
 
-/// Give up when the mismatch has not halved for this many cycles.
+/// Plain marching gives up when the mismatch has not halved for this many
+/// cycles (a lightly damped transient decays slowly).
 const GIVE_UP_CYCLES: usize = 50;
+/// Anderson mixing gives up sooner: where it converges it halves the
+/// mismatch within a few cycles; where the motion does not settle (e.g.
+/// chaotic flapping near the primary resonance) more cycles only cost time.
+const GIVE_UP_MIXING: usize = 25;
 
 /// Plain cycles from rest before the first Newton step.
 pub const PREDICTOR_CYCLES: usize = 4;
 /// Keep the monodromy (chord iteration) while ‖G‖ shrinks by this per cycle.
 pub const CHORD_RATIO: f64 = 0.1;
+/// Newmark's γ in the predictor cycles (β = (γ + ½)²/4): numerical
+/// dissipation of the stiff modes' start-up ringing; see [`Newmark::dissipative`].
+pub const PREDICTOR_GAMMA: f64 = 0.6;
 /// Initial trust radius of the Newton step (scaled units, ∞-norm).
 const TRUST_RADIUS: f64 = 0.5;
 /// Relative singular-value cutoff of the Newton solve.
@@ -174,7 +190,7 @@ struct Search<'a> {
     /// ([`Options::reference`]), the Anderson fallback's included (it keeps
     /// the last shooting cycle; only the starts depend on it).
     reference: Option<Marched>,
-    tangents: Vec<Sens>,
+    local: Vec<Sens>,
     /// The last exact monodromy and the scaled start it was built from.
     exact: Option<(Monodromy, DVector<f64>)>,
     /// Whether the shooting (not the predictor or the fallback) is running.
@@ -190,6 +206,9 @@ enum Accuracy {
     /// the step tolerance is [`INEXACT_FACTOR`] × this mismatch, within
     /// [full, [`INEXACT_MAX`]] (relative to the acceleration scale).
     Steer(f64),
+    /// A predictor cycle from rest: the loosest steering tolerance, and the
+    /// dissipative Newmark rule γ = [`PREDICTOR_GAMMA`].
+    Predict,
 }
 
 /// One evaluated cycle: start x, end g = Φ(x), mismatch ‖g − x‖∞.
@@ -229,10 +248,14 @@ impl Search<'_> {
             let rel = (INEXACT_FACTOR * mismatch).min(INEXACT_MAX);
             nm.tol = nm.tol.max(rel * nm.accel_scale);
         }
+        if accuracy == Accuracy::Predict {
+            nm.tol = nm.tol.max(INEXACT_MAX * nm.accel_scale);
+            nm = nm.dissipative(PREDICTOR_GAMMA);
+        }
         let opts = Options {
             sensitivity,
             reference: self.reference.as_ref(),
-            tangents: &self.tangents,
+            local: &self.local,
         };
         let c = march(
             self.model,
@@ -249,7 +272,7 @@ impl Search<'_> {
         if self.shooting {
             self.reference = Some(c.clone());
             if sensitivity {
-                self.tangents.clone_from(&c.dwdd);
+                self.local.clone_from(&c.local);
             }
         }
         self.stats.cycles = cycle;
@@ -443,7 +466,12 @@ impl Search<'_> {
                 (lowest, since_lowest) = (residual, 0);
             } else {
                 since_lowest += 1;
-                if since_lowest >= GIVE_UP_CYCLES {
+                let give_up_cycles = if anderson_on {
+                    GIVE_UP_MIXING
+                } else {
+                    GIVE_UP_CYCLES
+                };
+                if since_lowest >= give_up_cycles {
                     return Err(give_up(self.stats.cycles, lowest.min(residual)));
                 }
             }
@@ -511,7 +539,7 @@ pub fn steady_state_from(
         scale,
         stats: Stats::default(),
         reference: None,
-        tangents: Vec::new(),
+        local: Vec::new(),
         exact: None,
         shooting: false,
     };
@@ -525,7 +553,7 @@ pub fn steady_state_from(
             let predictor = if start.is_some() { 0 } else { PREDICTOR_CYCLES };
             // Leave the shooting at least one cycle of `max_cycles`.
             for _ in 0..predictor.min(set.max_cycles.saturating_sub(1)) {
-                x = search.eval_at(&x, false, Accuracy::Steer(f64::INFINITY))?.g;
+                x = search.eval_at(&x, false, Accuracy::Predict)?.g;
             }
             search.shooting = true;
             let shot = search.shoot(x)?;

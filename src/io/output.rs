@@ -190,6 +190,14 @@ pub fn simulate_text(origin: &str, r: &SimResult) -> String {
         r.status.periodic_tol,
         r.status.solver
     );
+    if let Some(why) = &r.status.fallback_from {
+        let _ = writeln!(
+            t,
+            "  fallback                  {} from rest, because {} found none: {why}",
+            r.status.solver.name(),
+            r.status.requested.name()
+        );
+    }
     for v in &r.suspect {
         let _ = writeln!(t, "  SUSPECT                   {v}");
     }
@@ -233,6 +241,7 @@ pub(crate) mod tests {
                 periodic_tol: 1e-7,
                 converged: true,
                 warm_start: false,
+                fallback_from: None,
             },
             stability: Stability {
                 max_floquet_modulus: 0.63,

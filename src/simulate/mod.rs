@@ -34,6 +34,10 @@ pub struct Status {
     pub converged: bool,
     /// Whether the search started from a given state ([`simulate_from`]).
     pub warm_start: bool,
+    /// Why the requested solver gave no periodic state, when `solver` is a
+    /// fallback from rest ([`simulate_model_from`]).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub fallback_from: Option<String>,
 }
 
 /// A periodic cycle-start state X = (w, ẇ), w = [φ_w, α, η1, η2, u, ζ1, ζ2]
@@ -145,10 +149,53 @@ pub enum SimError {
         residual: f64,
         tol: f64,
     },
+    /// No solver reached a periodic state: the requested one, then Anderson
+    /// mixing and plain marching from rest ([`simulate_model_from`]); the
+    /// verdict says what plain marching from rest does instead.
+    #[error("no periodic state: {requested}: {first}; {}; {verdict}", fallbacks(tried))]
+    NoPeriodicState {
+        requested: &'static str,
+        first: Box<SimError>,
+        /// Each fallback solver and its error.
+        tried: Vec<(&'static str, SimError)>,
+        verdict: Verdict,
+    },
     /// The result failed a self-check (`simulate::checks`); set
     /// `numerics.allow_suspect = true` to get it flagged `suspect` instead.
     #[error("result rejected: {}", join(failed))]
     Invariant { failed: Vec<Violation> },
+}
+
+/// What plain marching from rest does where no solver finds a periodic
+/// state (the evidence of [`SimError::NoPeriodicState`]).
+#[derive(Clone, Debug, PartialEq)]
+pub enum Verdict {
+    /// It marches but does not settle: the smallest cycle-start mismatch
+    /// stayed `residual` over `cycles` cycles.
+    DoesNotSettle { cycles: usize, residual: f64 },
+    /// Its Newmark steps fail as well (Newton diverges from every start
+    /// tried): the motion from rest runs away.
+    RunsAway,
+}
+
+impl std::fmt::Display for Verdict {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Verdict::DoesNotSettle { cycles, residual } => write!(
+                f,
+                "verdict: no periodic orbit attracts the motion from rest (it does not settle in {cycles} cycles, mismatch still {residual:.2e}), and the solvers found none nearby"
+            ),
+            Verdict::RunsAway => write!(
+                f,
+                "verdict: plain marching from rest fails too (its Newmark steps diverge: the motion runs away), and the solvers found no periodic orbit"
+            ),
+        }
+    }
+}
+
+fn fallbacks(tried: &[(&'static str, SimError)]) -> String {
+    let parts: Vec<String> = tried.iter().map(|(s, e)| format!("{s} from rest: {e}")).collect();
+    parts.join("; ")
 }
 
 fn join(failed: &[Violation]) -> String {
@@ -204,10 +251,84 @@ pub fn simulate_model(model: &Model, set: &PeriodicSettings) -> Result<SimResult
 }
 
 /// [`simulate_model`] from a given cycle-start state (or rest).
+///
+/// Where the requested solver finds no periodic state (a step fails at
+/// every step count, or the search gives up), Anderson mixing from rest and
+/// then plain marching from rest are tried in turn (at the steps per cycle
+/// the requested solver ended at, without refinement), and the first periodic
+/// state found is returned, with [`Status::fallback_from`] saying why the
+/// requested solver failed; its stability verdict is that of its own orbit
+/// (an unstable orbit that mixing converges to is reported as unstable).
+/// Where none finds one, [`SimError::NoPeriodicState`] carries every
+/// solver's error and what plain marching from rest did ([`Verdict`]).
 pub fn simulate_model_from(
     model: &Model,
     set: &PeriodicSettings,
     start: Option<&PeriodicState>,
+) -> Result<SimResult, SimError> {
+    let first = match search(model, set, start, MAX_REFINEMENTS) {
+        Ok(r) => return Ok(r),
+        Err(e) => e,
+    };
+    // The steps per cycle the requested solver ended at (after refinements).
+    let steps = match &first {
+        SimError::NotPeriodic {
+            steps_per_cycle, ..
+        } => Some(*steps_per_cycle),
+        SimError::NewtonFailed { at, .. } | SimError::NonFinite { at, .. } => {
+            Some(at.steps_per_cycle)
+        }
+        _ => None,
+    };
+    let fallbacks: &[Acceleration] = match set.acceleration {
+        _ if steps.is_none() => &[],
+        Acceleration::Shooting => &[Acceleration::Anderson, Acceleration::None],
+        Acceleration::Anderson => &[Acceleration::None],
+        Acceleration::None if start.is_some() => &[Acceleration::None],
+        Acceleration::None => &[],
+    };
+    if fallbacks.is_empty() {
+        return Err(first);
+    }
+    let mut tried = Vec::new();
+    for &acceleration in fallbacks {
+        let fallback = PeriodicSettings {
+            acceleration,
+            steps_per_cycle: steps.unwrap_or(set.steps_per_cycle),
+            ..*set
+        };
+        match search(model, &fallback, None, 0) {
+            Ok(mut r) => {
+                r.status.requested = set.acceleration;
+                r.status.warm_start = false;
+                r.status.fallback_from = Some(first.to_string());
+                return Ok(r);
+            }
+            Err(e) => tried.push((acceleration.name(), e)),
+        }
+    }
+    let verdict = match tried.last() {
+        Some((_, SimError::NotPeriodic { cycles, residual, .. })) => Verdict::DoesNotSettle {
+            cycles: *cycles,
+            residual: *residual,
+        },
+        _ => Verdict::RunsAway,
+    };
+    Err(SimError::NoPeriodicState {
+        requested: set.acceleration.name(),
+        first: Box::new(first),
+        tried,
+        verdict,
+    })
+}
+
+/// One solver's search, repeated with twice the steps per cycle after a
+/// failed step, at most `refinements` times.
+fn search(
+    model: &Model,
+    set: &PeriodicSettings,
+    start: Option<&PeriodicState>,
+    refinements: usize,
 ) -> Result<SimResult, SimError> {
     let start = start.map(|s| (DofVec::from(s.w), DofVec::from(s.wd)));
     let mut attempt = *set;
@@ -224,6 +345,7 @@ pub fn simulate_model_from(
                     periodic_tol: set.tol,
                     converged: p.stats.periodic_residual <= set.tol,
                     warm_start: start.is_some(),
+                    fallback_from: None,
                 };
                 let stability = p
                     .monodromy
@@ -252,7 +374,7 @@ pub fn simulate_model_from(
                 })
             }
             Err(PeriodicError::Step { cycle, error }) => {
-                if attempts.len() > MAX_REFINEMENTS {
+                if attempts.len() > refinements {
                     let at = Place {
                         cycle,
                         step: error.step,
