@@ -18,6 +18,7 @@
 
 use super::newmark::{Jacobian, Newmark, State, Step, StepError};
 use super::record::{Stats, TimeSeries};
+use super::dynamics::Dynamics;
 use crate::physics::model::Model;
 use crate::physics::{dof, DofVec, NDOF};
 
@@ -161,14 +162,14 @@ struct Tangents {
 
 impl Tangents {
     /// δX(0) = identity (the prescribed φ_w of the rigid thorax excluded).
-    fn start(model: &Model) -> Tangents {
+    fn start(model: &impl Dynamics) -> Tangents {
         let mut w = Sens::zeros();
         let mut wd = Sens::zeros();
         for i in 0..NDOF {
             w[(i, i)] = 1.0;
             wd[(i, NDOF + i)] = 1.0;
         }
-        if model.is_rigid() {
+        if model.pinned() {
             w.row_mut(dof::PHI_W).fill(0.0);
             wd.row_mut(dof::PHI_W).fill(0.0);
         }
@@ -185,7 +186,7 @@ impl Tangents {
     /// δẇ_p), solved apart so the monodromy keeps its own rounding).
     fn advance(
         &mut self,
-        model: &Model,
+        model: &impl Dynamics,
         step: &Step,
         jac: &Option<Jacobian>,
         (wp, vp): (Sens, Sens),
@@ -197,7 +198,7 @@ impl Tangents {
         f.fixed_columns_mut::<NDOF>(0).copy_from(&-t.f_w);
         f.fixed_columns_mut::<NDOF>(NDOF).copy_from(&-t.f_wd);
         let mut rhs = -(t.f_w * wp + t.f_wd * vp);
-        if model.is_rigid() {
+        if model.pinned() {
             f.row_mut(dof::PHI_W).fill(0.0);
             rhs.row_mut(dof::PHI_W).fill(0.0);
         }
@@ -219,7 +220,7 @@ impl Tangents {
 
 /// March one cycle from (w0, ẇ0) as `opts` says.
 pub fn march(
-    model: &Model,
+    model: &impl Dynamics,
     nm: &Newmark,
     steps: usize,
     (w0, wd0): (&DofVec, &DofVec),

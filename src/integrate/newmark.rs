@@ -7,8 +7,8 @@
 //!
 //! S = ∂f/∂ẅ + γΔt ∂f/∂ẇ + βΔt² ∂f/∂w
 //!
-//! from [`Model::tangent`] or, where no sensitivities are wanted,
-//! [`Model::step_matrix`] (dual numbers through the residual; no finite
+//! from [`Dynamics::tangent`] or, where no sensitivities are wanted,
+//! [`Dynamics::step_matrix`] (for the wing, dual numbers through the residual; no finite
 //! differences). S is LU-factorised and reused over steps while Newton
 //! contracts quickly (modified Newton): it is rebuilt at the current iterate
 //! when the correction grows, at the next iterate when it contracts by less
@@ -19,7 +19,8 @@
 //! ([`PREDICTOR_SLOPE`]) or an earlier cycle's ẅ at the same instant
 //! ([`super::cycle`]).
 
-use crate::physics::model::{Driver, Forces, Model, Tangent};
+use super::dynamics::Dynamics;
+use crate::physics::model::Tangent;
 use crate::physics::{dof, DofMat, DofVec, NDOF};
 
 type Lu = nalgebra::LU<f64, nalgebra::Const<NDOF>, nalgebra::Const<NDOF>>;
@@ -98,12 +99,10 @@ pub enum StepError {
     },
 }
 
-/// A completed step: the new state and what its equations gave.
+/// A completed step: the new state.
 #[derive(Clone, Copy, Debug)]
 pub struct Step {
     pub state: State,
-    pub driver: Driver,
-    pub forces: Forces,
     /// The partial derivatives of f at the new state, when requested.
     pub tangent: Option<Tangent>,
 }
@@ -160,12 +159,12 @@ impl Newmark {
     }
 
     /// The exact step matrix S = ∂f/∂ẅ + c_v ∂f/∂ẇ + c_q ∂f/∂w at (w, ẇ, ẅ),
-    /// with the partial derivatives when `tangent` (rigid thorax: φ_w row
-    /// and column pinned). Without them S comes from the cheaper
-    /// [`Model::step_matrix`].
+    /// with the partial derivatives when `tangent` (a prescribed coordinate,
+    /// the rigid thorax's φ_w: its row and column pinned). Without them S
+    /// comes from the cheaper [`Dynamics::step_matrix`].
     fn jacobian(
         &self,
-        model: &Model,
+        model: &impl Dynamics,
         (w, wd, wdd): (&DofVec, &DofVec, &DofVec),
         (c_q, c_v): (f64, f64),
         tangent: bool,
@@ -179,14 +178,14 @@ impl Newmark {
         };
         stats.jacobians += 1;
         stats.factorizations += 1;
-        if model.is_rigid() {
+        if model.pinned() {
             pin_first(&mut s);
         }
         (Jacobian { lu: s.lu() }, t)
     }
 
     /// Solve f(w, ẇ, ẅ) = 0 for ẅ with w = wp + c_q ẅ, ẇ = vp + c_v ẅ,
-    /// starting from `guess`; returns (w, ẇ, ẅ, forces). The factorised
+    /// starting from `guess`; returns the new state. The factorised
     /// step matrix in `jac` is reused from earlier steps while Newton
     /// contracts by at least [`REFRESH_RATIO`] per iteration, and rebuilt
     /// otherwise: at the current iterate, before stepping, when the
@@ -196,7 +195,7 @@ impl Newmark {
     #[allow(clippy::too_many_arguments)]
     fn solve(
         &self,
-        model: &Model,
+        model: &impl Dynamics,
         t: f64,
         (wp, vp): (&DofVec, &DofVec),
         c: (f64, f64),
@@ -205,22 +204,21 @@ impl Newmark {
         sensitivity: bool,
         stats: &mut Stats,
     ) -> Result<Step, StepError> {
-        let d = &model.driver(t);
+        let d = &model.input(t);
         let at = |a: &DofVec| {
             let (mut w, mut wd, mut wdd) = (wp + a * c.0, vp + a * c.1, *a);
             model.prescribe(d, &mut w, &mut wd, &mut wdd);
             (w, wd, wdd)
         };
-        let rigid = model.is_rigid();
+        let rigid = model.pinned();
         let mut a = *guess;
         let mut prev = f64::INFINITY;
         let mut fresh = false;
         for it in 1..=self.max_iterations {
             let (w, wd, wdd) = at(&a);
-            let forces = model.forces(d, &w, &wd, &wdd);
+            let mut r = model.residual(d, &w, &wd, &wdd);
             stats.residual_evaluations += 1;
             stats.newton_iterations += 1;
-            let mut r = forces.residual;
             if rigid {
                 r[dof::PHI_W] = 0.0;
             }
@@ -264,9 +262,8 @@ impl Newmark {
                 corr
             };
             if corr <= self.tol || left <= self.tol {
-                // Accept the corrected ẅ. The forces returned are those of
-                // the last evaluation, before the correction; the recorded
-                // histories are evaluated at the accepted state
+                // Accept the corrected ẅ; the recorded histories are
+                // evaluated at the accepted state
                 // ([`super::record::TimeSeries::push`]).
                 let (w, wd, wdd) = at(&(a + delta));
                 let tangent = if sensitivity {
@@ -279,8 +276,6 @@ impl Newmark {
                 };
                 return Ok(Step {
                     state: State { t, w, wd, wdd },
-                    driver: *d,
-                    forces,
                     tangent,
                 });
             }
@@ -306,7 +301,7 @@ impl Newmark {
     #[allow(clippy::too_many_arguments)]
     pub fn initial(
         &self,
-        model: &Model,
+        model: &impl Dynamics,
         t: f64,
         (w, wd): (&DofVec, &DofVec),
         guess: &DofVec,
@@ -365,7 +360,7 @@ impl Newmark {
     /// `jac` holds S there.
     pub fn step(
         &self,
-        model: &Model,
+        model: &impl Dynamics,
         s: &State,
         guess: &DofVec,
         jac: &mut Option<Jacobian>,

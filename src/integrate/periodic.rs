@@ -48,7 +48,7 @@ use super::cycle::{march, CycleError, Marched, Monodromy, Options, Sens, NX};
 use super::newmark::Newmark;
 use super::record::Stats;
 use crate::params::Acceleration;
-use crate::physics::model::Model;
+use super::dynamics::Dynamics;
 use crate::physics::{dof, DofVec, NDOF};
 
 /// Largest Anderson step beyond the plain iterate, in units of the current
@@ -131,10 +131,10 @@ pub struct Scale {
 }
 
 impl Scale {
-    pub fn of(model: &Model) -> Scale {
+    pub fn of(model: &impl Dynamics) -> Scale {
         Scale {
-            rate: 2.0 * std::f64::consts::PI / model.drive.period(),
-            span: model.geom.span,
+            rate: 2.0 * std::f64::consts::PI / model.period(),
+            span: model.length_scale(),
         }
     }
 
@@ -171,16 +171,16 @@ impl Scale {
 
 /// The cycle-start state of rest in the neutral position (the rigid thorax
 /// imposes φ̇_w = φ̇(0)).
-pub fn rest(model: &Model) -> (DofVec, DofVec) {
+pub fn rest<M: Dynamics>(model: &M) -> (DofVec, DofVec) {
     let (mut w, mut wd) = (DofVec::zeros(), DofVec::zeros());
-    model.prescribe(&model.driver(0.0), &mut w, &mut wd, &mut DofVec::zeros());
+    model.prescribe(&model.input(0.0), &mut w, &mut wd, &mut DofVec::zeros());
     (w, wd)
 }
 
 /// The search state shared by the solvers: the model, the step rule, the
 /// counters and the cycle budget.
-struct Search<'a> {
-    model: &'a Model,
+struct Search<'a, M> {
+    model: &'a M,
     nm: Newmark,
     set: &'a PeriodicSettings,
     scale: Scale,
@@ -221,7 +221,7 @@ struct Eval {
     full: bool,
 }
 
-impl Search<'_> {
+impl<M: Dynamics> Search<'_, M> {
     fn cycles_left(&self) -> bool {
         self.stats.cycles < self.set.max_cycles
     }
@@ -512,25 +512,25 @@ impl Search<'_> {
 }
 
 /// Find the periodic steady state of `model`, starting from rest.
-pub fn steady_state(model: &Model, set: &PeriodicSettings) -> Result<Periodic, PeriodicError> {
+pub fn steady_state<M: Dynamics>(model: &M, set: &PeriodicSettings) -> Result<Periodic, PeriodicError> {
     steady_state_from(model, set, None)
 }
 
 /// Find the periodic steady state of `model` from the cycle-start state
 /// `start` (a warm start, e.g. a neighbouring design's periodic state), or
 /// from rest. A warm start skips the predictor cycles of `shooting`.
-pub fn steady_state_from(
-    model: &Model,
+pub fn steady_state_from<M: Dynamics>(
+    model: &M,
     set: &PeriodicSettings,
     start: Option<&(DofVec, DofVec)>,
 ) -> Result<Periodic, PeriodicError> {
-    let period = model.drive.period();
+    let period = model.period();
     let scale = Scale::of(model);
     let nm = Newmark::new(
         period,
         set.steps_per_cycle,
         scale.rate * scale.rate,
-        model.geom.span,
+        model.length_scale(),
     );
     let mut search = Search {
         model,

@@ -1,0 +1,132 @@
+//! Seven forced linear single-degree-of-freedom oscillators
+//! (`test_models::Oscillators`) through the wing's integrator: the periodic
+//! state by Newton shooting and the Floquet multipliers of its monodromy
+//! against the analytic values e^{λT} and the response F/(k − mΩ² + icΩ).
+
+use flapopt::integrate::floquet::analyse;
+use flapopt::integrate::periodic::{steady_state, PeriodicSettings, Scale};
+use flapopt::params::Acceleration;
+use flapopt::physics::{dof, NDOF};
+use flapopt::test_models::Oscillators;
+use nalgebra::Complex;
+
+fn solve(osc: &Oscillators, steps: usize) -> flapopt::integrate::periodic::Periodic {
+    let set = PeriodicSettings {
+        steps_per_cycle: steps,
+        max_cycles: 50,
+        tol: 1e-10,
+        acceleration: Acceleration::Shooting,
+    };
+    steady_state(osc, &set).unwrap_or_else(|e| panic!("{e:?}"))
+}
+
+/// The computed multipliers (scaled monodromy, as `simulate` reports them).
+fn multipliers(osc: &Oscillators, steps: usize) -> Vec<Complex<f64>> {
+    let p = solve(osc, steps);
+    let (m, offset) = p.monodromy.expect("a monodromy");
+    assert!(offset <= 1e-4);
+    let s = analyse(&Scale::of(osc).monodromy(&m));
+    s.multipliers
+        .iter()
+        .map(|&[re, im]| Complex::new(re, im))
+        .collect()
+}
+
+fn closest(mu: &[Complex<f64>], e: Complex<f64>) -> f64 {
+    mu.iter()
+        .map(|m| (m - e).norm())
+        .fold(f64::INFINITY, f64::min)
+}
+
+/// Each oscillator's pair of multipliers: exactly the trapezoidal rule's
+/// ((1 + λΔt/2)/(1 − λΔt/2))^N, and e^{λT} within the rule's error, which
+/// falls as Δt² (doubling the steps divides it by 4).
+#[test]
+fn multipliers_are_the_analytic_exp_lambda_t() {
+    let osc = Oscillators::new();
+    let t = osc.period;
+    let mut errors = [[0.0; NDOF]; 2];
+    for (j, steps) in [400usize, 800].into_iter().enumerate() {
+        let mu = multipliers(&osc, steps);
+        assert_eq!(mu.len(), 2 * NDOF);
+        let dt = t / steps as f64;
+        for (i, error) in errors[j].iter_mut().enumerate() {
+            for l in osc.exponents(i) {
+                let half = l * (dt / 2.0);
+                let discrete = ((Complex::new(1.0, 0.0) + half) / (Complex::new(1.0, 0.0) - half))
+                    .powi(steps as i32);
+                let d = closest(&mu, discrete);
+                assert!(
+                    d < 1e-9,
+                    "oscillator {i}, {steps} steps: {discrete} missing ({d:.1e}); {mu:?}"
+                );
+                let exact = (l * t).exp();
+                let e = closest(&mu, exact);
+                // The rule's phase error, N (ω_n Δt)³ / 12, bounds it (×2).
+                let bound = 2.0 * steps as f64 * (l.norm() * dt).powi(3) / 12.0;
+                assert!(e < bound, "oscillator {i}: {e} > {bound}");
+                *error = error.max(e);
+            }
+        }
+    }
+    eprintln!("|μ − e^(λT)| at 400 / 800 steps: {errors:?}");
+    for (i, (e400, e800)) in errors[0].iter().zip(&errors[1]).enumerate() {
+        let ratio = e400 / e800;
+        assert!(
+            (3.5..4.5).contains(&ratio),
+            "oscillator {i}: error ratio {ratio}"
+        );
+    }
+}
+
+/// The verdict: every multiplier inside the unit circle (stable), the pair
+/// of the in-plane coordinate u identified as such (its eigenvector is all
+/// (u, u̇)) and reported apart, the largest of the rest e^{−ζω_n T} of the
+/// least damped other oscillator.
+#[test]
+fn stability_verdict_and_the_in_plane_pair() {
+    let osc = Oscillators::new();
+    let p = solve(&osc, 800);
+    let s = analyse(&Scale::of(&osc).monodromy(&p.monodromy.unwrap().0));
+    let modulus = |i: usize| (osc.exponents(i)[0] * osc.period).exp().norm();
+    assert!(s.stable);
+    assert!(
+        (s.in_plane_share - 1.0).abs() < 1e-9,
+        "{}",
+        s.in_plane_share
+    );
+    assert!((s.in_plane_modulus / modulus(dof::U) - 1.0).abs() < 1e-3);
+    let rest = (0..NDOF)
+        .filter(|&i| i != dof::U)
+        .map(modulus)
+        .fold(0.0, f64::max);
+    assert!(
+        (s.max_floquet_modulus / rest - 1.0).abs() < 1e-3,
+        "{} vs {rest}",
+        s.max_floquet_modulus
+    );
+}
+
+/// The periodic state that shooting finds is the forced response
+/// Re[X e^{iΩt}] at t = 0, to the rule's O(Δt²) error.
+#[test]
+fn periodic_state_is_the_forced_response() {
+    let osc = Oscillators::new();
+    let (x, v) = osc.periodic_state();
+    let err = |steps| {
+        let p = solve(&osc, steps);
+        assert_eq!(p.solver, Acceleration::Shooting);
+        let (w, wd) = p.start;
+        let scale = osc.omega();
+        (0..NDOF)
+            .map(|i| {
+                let size = x[i].hypot(v[i] / scale);
+                ((w[i] - x[i]).abs().max((wd[i] - v[i]).abs() / scale)) / size
+            })
+            .fold(0.0, f64::max)
+    };
+    let (e400, e800) = (err(400), err(800));
+    eprintln!("periodic state error {e400:.2e} (400 steps), {e800:.2e} (800)");
+    assert!(e400 < 1e-3, "{e400}");
+    assert!((3.5..4.5).contains(&(e400 / e800)), "{e400} {e800}");
+}
