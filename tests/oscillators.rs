@@ -45,7 +45,7 @@ fn closest(mu: &[Complex<f64>], e: Complex<f64>) -> f64 {
 fn multipliers_are_the_analytic_exp_lambda_t() {
     let osc = Oscillators::new();
     let t = osc.period;
-    let mut errors = [[0.0; NDOF]; 2];
+    let mut errors = [[0.0f64; NDOF]; 2];
     for (j, steps) in [400usize, 800].into_iter().enumerate() {
         let mu = multipliers(&osc, steps);
         assert_eq!(mu.len(), 2 * NDOF);
