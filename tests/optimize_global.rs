@@ -146,14 +146,14 @@ fn wing_answer_does_not_depend_on_the_seed() {
 /// Best PL with positive power on small numerics: the best of every run of
 /// `cargo run --release --example optimize_benchmark -- --small --power
 /// positive` (docs/optimize_benchmark_small_positive.md: PSO's 600
-/// evaluations reach 0.21972, an earlier run 0.21975), at k_φ on its lower
+/// evaluations reach 0.21972, global seed 5 0.21976), at k_φ on its lower
 /// bound 3e-3 N·m/rad, amplitude ≈ 41°.
 const POSITIVE_BEST_PL: f64 = 0.21975;
 
 /// The global method can leave the stiff-k_φ basin (PL 0.2036) for the
-/// low-k_φ one under positive power: seed 4 does (so do seed 5, and seed 3
-/// to 1.3 %; seeds 1 and 2 do not, which is why `global` is not the
-/// default, docs/optimizers.md).
+/// low-k_φ one under positive power: seed 4 does (so do seeds 1, 2, 3 and
+/// 5, all within 0.2 % of the best; of seeds 6–10, 6 and 10 do not,
+/// docs/optimizers.md).
 #[test]
 fn positive_power_global_can_leave_the_stiff_basin() {
     let r = wing_run("positive", 4, 100);

@@ -19,13 +19,18 @@
 //!    Optim. 46, 2014; Bagheri, Konen et al., "Self-adjusting parameter
 //!    control for surrogate-assisted constrained optimization under limited
 //!    budgets", Appl. Soft Comput. 61, 2017): cubic RBF models ([`rbf`]) of
-//!    −f and of every gᵢ on all successful points, each standardised and
+//!    −f and of every gᵢ on all successful points and on the failed ones,
+//!    imputed pessimistically (the worst −f and the smallest gᵢ of their
+//!    `IMPUTE_NEIGHBOURS` nearest successful points, so the models see the
+//!    holes of the box), each standardised and
 //!    passed through plog(y) = sign(y)·ln(1 + |y|) (SACOBRA's guard against
 //!    steep ranges). A batch holds one point per distance requirement
 //!    ρ ∈ `DISTANCES`·√n: the minimiser of the model objective subject to
 //!    the model constraints ĝᵢ ≥ 0 and ‖u − uⱼ‖ ≥ ρ from every evaluated and
 //!    already chosen point (COBRA's distance-requirement cycle: large ρ
-//!    explores, small ρ exploits), found on seeded random candidates (uniform
+//!    explores, small ρ exploits) and at least `CONVERGED_RADIUS` from every
+//!    local solve's end (the trust region has refined there; an exploiting
+//!    point next to it is wasted), found on seeded random candidates (uniform
 //!    and Gaussian around the best points) refined by a compass search on the
 //!    models. Once the evaluated points fill the box so that no candidate is
 //!    ρ away from all of them, ρ drops to `GAP_SHARE` of the widest such
@@ -43,10 +48,13 @@
 //!    the best feasible objective. The trust-region surrogate polishes it
 //!    restricted to the sub-box of half-width `POLISH_BOX` around it (so it
 //!    stays in its basin), for at most `polish_evaluations` = 6n
-//!    evaluations per leg; when its best point ends on a face of the sub-box that is
-//!    not a face of the box (the basin goes on), the sub-box moves there and
-//!    the solve goes on, up to `POLISH_LEGS` legs. Each leg's end point is
-//!    marked: they are the run's alternatives.
+//!    evaluations per leg and `POLISH_LEGS` legs' worth in all; a leg stops
+//!    as soon as its iterate reaches a face of the sub-box that is not a
+//!    face of the box (the basin goes on), the sub-box moves there and the
+//!    solve goes on (at most `MAX_LEGS` legs), from the points already
+//!    evaluated: a leg (and step 5) skips the trust region's initial design
+//!    when 2n+1 successful points lie within 2Δ₀ of its start. Each leg's
+//!    end point is marked: they are the run's alternatives.
 //!
 //! 5. **Final refinement.** The last ⌊B·`FINAL_SHARE`⌋ evaluations go to
 //!    the trust region on the whole box from the best point (Δ₀ = 0.05 of
@@ -68,7 +76,7 @@ use rand::{Rng, SeedableRng};
 use super::runner::{Record, Runner, Solver};
 use super::select::argmin;
 use super::settings::{Bounds, OptError, StopReason};
-use super::surrogate::{best_in, SurrogateSolver};
+use super::surrogate::{best_in, on_inner_face, SurrogateSolver};
 use rbf::Rbf;
 
 /// Share of the budget kept for the final refinement of the best point.
@@ -92,11 +100,18 @@ pub const COMPETITIVE: f64 = 0.1;
 /// Largest constraint violation of a polishing seed: a nearly feasible
 /// point of high objective often lies next to a feasible ridge.
 pub const NEAR_FEASIBLE: f64 = 0.15;
-/// Legs of one polish: a leg ending on an inner face of its sub-box is
-/// followed by a leg in the sub-box around its end.
+/// Budget of one polish, in legs of `polish_evaluations`: a leg ending on
+/// an inner face of its sub-box is followed by a leg in the sub-box around
+/// its end.
 pub const POLISH_LEGS: usize = 3;
-/// Distance (unit coordinates) within which a point lies on a face.
-const FACE_TOL: f64 = 1e-3;
+/// Most legs of one polish (legs that reach an inner face end early).
+const MAX_LEGS: usize = 12;
+/// Failed evaluations enter the RBF models with the worst objective and
+/// the smallest constraint values of this many nearest successful points.
+const IMPUTE_NEIGHBOURS: usize = 3;
+/// Infill points keep this unit distance from every local solve's end: the
+/// trust region has refined there already.
+pub const CONVERGED_RADIUS: f64 = 0.05;
 /// Half-width of a polishing sub-box (unit coordinates).
 pub const POLISH_BOX: f64 = 0.15;
 /// Random candidates per dimension for one infill point.
@@ -161,6 +176,7 @@ impl Solver for GlobalSolver {
         SurrogateSolver {
             start: Some(runner.record(best).x),
             initial_radius: Some(0.05 * bounds.min_range()),
+            reuse: true,
             ..SurrogateSolver::default()
         }
         .run(runner)
@@ -172,19 +188,28 @@ fn polish_evaluations(n: usize) -> usize {
     6 * n
 }
 
-/// Runs the trust region in the sub-box around `x` (problem coordinates);
-/// while its best point ends on an inner face of the sub-box (the basin
-/// goes on beyond it), re-centres the sub-box there, at most
-/// `POLISH_LEGS` times in all.
+/// Runs the trust region in the sub-box around `x` (problem coordinates),
+/// at most `polish_evaluations` per leg and `POLISH_LEGS` legs' worth in
+/// all. A leg ends early once its iterate reaches a face of the sub-box
+/// that is not a face of the box (the basin goes on beyond it); the next
+/// leg re-centres the sub-box there and starts from the points already
+/// evaluated (no new initial design when enough lie near).
 fn polish(runner: &Runner<'_>, bounds: &Bounds, x: &[f64]) -> Result<(), OptError> {
     let mut x = x.to_vec();
-    for _ in 0..POLISH_LEGS {
+    let leg = polish_evaluations(bounds.dim());
+    let total = runner.used() + POLISH_LEGS * leg;
+    for _ in 0..MAX_LEGS {
+        if runner.used() >= total {
+            break;
+        }
         let region = bounds.around(&x, POLISH_BOX);
         SurrogateSolver {
             start: Some(x.clone()),
             initial_radius: Some(0.25 * region.min_range()),
             region: Some(region.clone()),
-            max_used: Some(runner.used() + polish_evaluations(bounds.dim())),
+            max_used: Some(total.min(runner.used() + leg)),
+            reuse: true,
+            face_stop: Some(bounds.clone()),
         }
         .run(runner)?;
         let Some(end) = runner.with_history(|h| best_in(h, &region)) else {
@@ -197,16 +222,6 @@ fn polish(runner: &Runner<'_>, bounds: &Bounds, x: &[f64]) -> Result<(), OptErro
         x = end;
     }
     Ok(())
-}
-
-/// Whether `x` lies on a face of `region` that is not a face of `bounds`.
-fn on_inner_face(x: &[f64], region: &Bounds, bounds: &Bounds) -> bool {
-    (0..x.len()).any(|i| {
-        let tol = FACE_TOL * (bounds.upper[i] - bounds.lower[i]);
-        let low = region.lower[i] > bounds.lower[i] && x[i] - region.lower[i] <= tol;
-        let high = region.upper[i] < bounds.upper[i] && region.upper[i] - x[i] <= tol;
-        low || high
-    })
 }
 
 /// Unit coordinates of every evaluated point.
@@ -278,7 +293,34 @@ fn transform(values: &mut [f64], centre: bool) {
     }
 }
 
-/// Models of (−f, g₁ … g_m) on the successful points, in unit coordinates.
+/// Adds every failed point `failed` (unit coordinates) to the model data
+/// as a pessimistic guess: the worst objective and, per constraint, the
+/// smallest value among its `IMPUTE_NEIGHBOURS` nearest successful points
+/// (the entries of `centres` and `columns` on entry). Dropping failures leaves the models
+/// blind to the holes of the box, and the exploration proposes points in
+/// them again and again.
+fn impute(centres: &mut Vec<Vec<f64>>, columns: &mut [Vec<f64>], failed: &[Vec<f64>]) {
+    let ok = centres.len();
+    for u in failed {
+        if centres.iter().any(|c| distance(c, u) < 1e-9) {
+            continue;
+        }
+        let mut order: Vec<(f64, usize)> = (0..ok).map(|j| (distance(&centres[j], u), j)).collect();
+        order.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+        let near: Vec<usize> = order.iter().take(IMPUTE_NEIGHBOURS).map(|o| o.1).collect();
+        for (k, c) in columns.iter_mut().enumerate() {
+            // Column 0 holds −f (worst: largest); constraints: smallest.
+            let pick = |a: f64, b: f64| if k == 0 { a.max(b) } else { a.min(b) };
+            let start = if k == 0 { f64::NEG_INFINITY } else { f64::INFINITY };
+            let v = near.iter().map(|&j| c[j]).fold(start, pick);
+            c.push(v);
+        }
+        centres.push(u.clone());
+    }
+}
+
+/// Models of (−f, g₁ … g_m) on the successful points and the failed ones
+/// (imputed, see [`impute`]), in unit coordinates.
 struct Models {
     rbf: Rbf,
     /// Unit coordinates of every evaluated point (also failed ones).
@@ -291,7 +333,7 @@ impl Models {
     fn new(history: &[Record], bounds: &Bounds) -> Option<Models> {
         let ok: Vec<&Record> = history.iter().filter(|r| r.outcome.is_ok()).collect();
         let m = ok.first()?.outcome.as_ref().ok()?.constraints.len();
-        let centres: Vec<Vec<f64>> = ok.iter().map(|r| bounds.to_unit(&r.x)).collect();
+        let mut centres: Vec<Vec<f64>> = ok.iter().map(|r| bounds.to_unit(&r.x)).collect();
         let mut columns: Vec<Vec<f64>> = vec![Vec::with_capacity(ok.len()); m + 1];
         for r in &ok {
             if let Ok(e) = &r.outcome {
@@ -301,10 +343,16 @@ impl Models {
                 }
             }
         }
+        let failed: Vec<Vec<f64>> = history
+            .iter()
+            .filter(|r| r.outcome.is_err())
+            .map(|r| bounds.to_unit(&r.x))
+            .collect();
+        impute(&mut centres, &mut columns, &failed);
         for (k, c) in columns.iter_mut().enumerate() {
             transform(c, k == 0);
         }
-        let values = DMatrix::from_fn(ok.len(), m + 1, |i, k| columns[k][i]);
+        let values = DMatrix::from_fn(centres.len(), m + 1, |i, k| columns[k][i]);
         let rbf = Rbf::fit(&centres, &values)?;
         // Elite: the five best by (violation, −f).
         let mut order: Vec<usize> = (0..ok.len()).collect();
@@ -343,9 +391,12 @@ fn infill_batch(runner: &Runner<'_>, bounds: &Bounds, rng: &mut StdRng) -> Vec<V
     };
     let mut taken = models.evaluated.clone();
     let mut batch = Vec::new();
+    let marked = runner.local_optima();
+    let converged: Vec<Vec<f64>> =
+        runner.with_history(|h| marked.iter().map(|&i| bounds.to_unit(&h[i].x)).collect());
     for &d in &DISTANCES {
         let rho = d * (n as f64).sqrt();
-        if let Some(u) = infill_point(&models, &taken, rho, rng) {
+        if let Some(u) = infill_point(&models, &taken, &converged, rho, rng) {
             taken.push(u.clone());
             batch.push(u);
         }
@@ -364,6 +415,7 @@ fn normal(rng: &mut StdRng) -> f64 {
 fn infill_point(
     models: &Models,
     taken: &[Vec<f64>],
+    converged: &[Vec<f64>],
     rho: f64,
     rng: &mut StdRng,
 ) -> Option<Vec<f64>> {
@@ -391,7 +443,7 @@ fn infill_point(
         .map(|u| nearest(u, taken))
         .fold(0.0, f64::max);
     let rho = rho.min(GAP_SHARE * widest);
-    let allowed = |u: &[f64]| nearest(u, taken) >= rho;
+    let allowed = |u: &[f64]| nearest(u, taken) >= rho && nearest(u, converged) >= CONVERGED_RADIUS;
     let (i, _) = argmin(&candidates, |u| allowed(u).then(|| models.score(u)))?;
     // Compass search on the models from the best candidate.
     let mut u = candidates[i].clone();

@@ -60,6 +60,9 @@ const LAMBDA_MAX: f64 = 10.0;
 const KAPPA_MARGIN: f64 = 1e-3;
 /// Consecutive iterations without a new evaluation before giving up.
 const MAX_IDLE: usize = 60;
+/// With `reuse`, the initial design is skipped when 2n+1 successful points
+/// lie within this many Δ₀ of the start.
+const REUSE_RADIUS: f64 = 2.0;
 
 /// A successful evaluation, as the models see it.
 struct Point {
@@ -413,20 +416,32 @@ impl Run<'_, '_> {
     }
 }
 
-/// Runs the method from `start` with initial radius `delta0`.
+/// Runs the method from `start` with initial radius `delta0` in `bounds`,
+/// with the cap and options of `solver`.
 fn run_from(
     eval: &Runner<'_>,
     settings: &Settings,
     start: &[f64],
     delta0: f64,
     bounds: Bounds,
-    cap: usize,
+    solver: &SurrogateSolver,
 ) -> Result<StopReason, OptError> {
+    let cap = solver.max_used.unwrap_or(usize::MAX);
+    let (reuse, face_stop) = (solver.reuse, solver.face_stop.as_ref());
     let n = bounds.dim();
     let m = eval.num_constraints();
     let rho_end = (settings.tol * bounds.max_range()).min(delta0);
     let x0 = bounds.project(start);
-    eval.evaluate_batch(&initial_design(&x0, delta0, &bounds.lower, &bounds.upper));
+    let x0v = DVector::from_column_slice(&x0);
+    let near = eval.with_history(|h| {
+        points(h, &bounds)
+            .iter()
+            .filter(|p| (&p.x - &x0v).norm() <= REUSE_RADIUS * delta0)
+            .count()
+    });
+    if !reuse || near < 2 * n + 1 {
+        eval.evaluate_batch(&initial_design(&x0, delta0, &bounds.lower, &bounds.upper));
+    }
     let mut run = Run {
         eval,
         n,
@@ -454,6 +469,14 @@ fn run_from(
         let before = eval.used();
         if let Next::Stop(r) = run.iteration() {
             return Ok(r);
+        }
+        if let Some(outer) = face_stop {
+            let pts = eval.with_history(|h| points(h, &run.region));
+            if let Some(k) = run.iterate(&pts) {
+                if on_inner_face(pts[k].x.as_slice(), &run.region, outer) {
+                    return Ok(StopReason::Budget);
+                }
+            }
         }
         idle = if eval.used() > before { 0 } else { idle + 1 };
         if idle > MAX_IDLE {
@@ -495,13 +518,34 @@ fn initial_mu(pts: &[Point]) -> f64 {
 /// `region` (default: the run's box) restricts the method to a sub-box:
 /// its steps, its design and the points its models see (the global method
 /// polishes one basin at a time this way); `max_used` stops it with
-/// `Budget` once the runner has used that many evaluations.
+/// `Budget` once the runner has used that many evaluations. With `reuse`
+/// the initial design is skipped when 2n+1 successful points already lie
+/// within `REUSE_RADIUS`·Δ₀ of the start (a polish leg or a refinement
+/// inside explored ground: the models start from those points). With
+/// `face_stop` = the run's box, the method stops (`Budget`) as soon as its
+/// iterate reaches a face of `region` that is not a face of that box (the
+/// global method then moves the sub-box).
 #[derive(Clone, Debug, Default)]
 pub struct SurrogateSolver {
     pub start: Option<Vec<f64>>,
     pub initial_radius: Option<f64>,
     pub region: Option<Bounds>,
     pub max_used: Option<usize>,
+    pub reuse: bool,
+    pub face_stop: Option<Bounds>,
+}
+
+/// Distance (share of the range) within which a point lies on a face.
+const FACE_TOL: f64 = 1e-3;
+
+/// Whether `x` lies on a face of `region` that is not a face of `bounds`.
+pub(crate) fn on_inner_face(x: &[f64], region: &Bounds, bounds: &Bounds) -> bool {
+    (0..x.len()).any(|i| {
+        let tol = FACE_TOL * (bounds.upper[i] - bounds.lower[i]);
+        let low = region.lower[i] > bounds.lower[i] && x[i] - region.lower[i] <= tol;
+        let high = region.upper[i] < bounds.upper[i] && region.upper[i] - x[i] <= tol;
+        low || high
+    })
 }
 
 impl Solver for SurrogateSolver {
@@ -516,8 +560,7 @@ impl Solver for SurrogateSolver {
             .initial_radius
             .unwrap_or(settings.radius(eval.bounds()))
             .min(0.5 * region.min_range());
-        let cap = self.max_used.unwrap_or(usize::MAX);
-        let stop = run_from(eval, settings, &start, delta0, region.clone(), cap)?;
+        let stop = run_from(eval, settings, &start, delta0, region.clone(), self)?;
         if let Some(i) = eval.with_history(|h| best_in(h, &region)) {
             eval.mark_local_optimum(i);
         }
