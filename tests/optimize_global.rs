@@ -11,9 +11,9 @@
 //! - The wing (hawkmoth benchmark, small numerics 10 strips × 100 steps per
 //!   cycle, min lift 0.02 N, the shipped box): with net power two seeds end
 //!   within 1 % PL of each other in 100 evaluations, and one seed gives the
-//!   same history on 1 and 2 threads; with positive power seed 1 reaches
-//!   1 % of the best PL of the positive benchmark (not every seed does:
-//!   docs/optimizers.md).
+//!   same history on 1 and 2 threads; with positive power seed 4 reaches
+//!   1 % of the best PL of the positive benchmark (seeds 1–5 all do; of
+//!   seeds 6–10, 6 and 10 do not: docs/optimizers.md).
 
 use flapopt::io::problem::HAWKMOTH_BENCHMARK;
 use flapopt::io::{parse_overrides, ProblemFile};
