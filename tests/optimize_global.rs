@@ -12,8 +12,8 @@
 //!   cycle, min lift 0.02 N, the shipped box): with net power two seeds end
 //!   within 1 % PL of each other in 100 evaluations, and one seed gives the
 //!   same history on 1 and 2 threads; with positive power seed 4 reaches
-//!   1 % of the best PL of the positive benchmark (seeds 1–4 do, seed 5
-//!   does not: docs/optimizers.md).
+//!   1 % of the best PL of the positive benchmark (seeds 2–4 do, seeds 1
+//!   and 5 do not: docs/optimizers.md).
 
 use flapopt::io::problem::HAWKMOTH_BENCHMARK;
 use flapopt::io::{parse_overrides, ProblemFile};
@@ -146,12 +146,12 @@ fn wing_answer_does_not_depend_on_the_seed() {
 /// Best PL with positive power on small numerics: the best of every run of
 /// `cargo run --release --example optimize_benchmark -- --small --power
 /// positive` (docs/optimize_benchmark_small_positive.md: global seed 3
-/// 0.21978), at k_φ on its lower bound 3e-3 N·m/rad, amplitude ≈ 41°.
-const POSITIVE_BEST_PL: f64 = 0.21978;
+/// 0.21971), at k_φ on its lower bound 3e-3 N·m/rad, amplitude ≈ 41°.
+const POSITIVE_BEST_PL: f64 = 0.21971;
 
-/// The global method can leave the stiff-k_φ basin (PL 0.2036) for the
-/// low-k_φ one under positive power: seed 4 does (so do seeds 1, 2 and 3,
-/// all within 0.2 % of the best; seed 5 does not, docs/optimizers.md).
+/// The global method can leave the stiff-k_φ basin (PL 0.2041) for the
+/// low-k_φ one under positive power: seed 4 does (so do seeds 2 and 3;
+/// seeds 1 and 5 do not, docs/optimizers.md).
 #[test]
 fn positive_power_global_can_leave_the_stiff_basin() {
     let r = wing_run("positive", 4, 100);

@@ -15,7 +15,10 @@
 //!   it damps the start-up ringing of the stiff plate modes (ωΔt of 1–3,
 //!   undamped by the average-acceleration rule), which otherwise costs
 //!   ~6 Newton iterations per step and leaves the predicted X far from
-//!   periodic; no reported cycle is marched with it. The Newton
+//!   periodic; no reported cycle is marched with it. Where shooting from
+//!   that prediction fails, it is run once more from a plain (γ = ½)
+//!   prediction ([`PREDICTOR_GAMMAS`]): the two fail at different designs
+//!   near the resonances. The Newton
 //!   step is limited to a trust radius that halves when a step fails to
 //!   reduce ‖G‖∞ and doubles after a good one; M is reused over cycles
 //!   (chord iterations) while ‖G‖ contracts by [`CHORD_RATIO`] per cycle,
@@ -75,6 +78,11 @@ pub const CHORD_RATIO: f64 = 0.1;
 /// Newmark's γ in the predictor cycles (β = (γ + ½)²/4): numerical
 /// dissipation of the stiff modes' start-up ringing; see [`Newmark::dissipative`].
 pub const PREDICTOR_GAMMA: f64 = 0.6;
+/// The predictors tried in turn from rest: the dissipative one, then plain
+/// average acceleration (γ = ½, the rule of the reported cycles), whose
+/// different start state lets Newton converge where the first failed (the
+/// two fail at different designs near the resonances).
+pub const PREDICTOR_GAMMAS: [f64; 2] = [PREDICTOR_GAMMA, 0.5];
 /// Initial trust radius of the Newton step (scaled units, ∞-norm).
 const TRUST_RADIUS: f64 = 0.5;
 /// Relative singular-value cutoff of the Newton solve.
@@ -206,9 +214,9 @@ enum Accuracy {
     /// the step tolerance is [`INEXACT_FACTOR`] × this mismatch, within
     /// [full, [`INEXACT_MAX`]] (relative to the acceleration scale).
     Steer(f64),
-    /// A predictor cycle from rest: the loosest steering tolerance, and the
-    /// dissipative Newmark rule γ = [`PREDICTOR_GAMMA`].
-    Predict,
+    /// A predictor cycle from rest: the loosest steering tolerance, and
+    /// Newmark's rule with this γ ([`PREDICTOR_GAMMAS`]).
+    Predict(f64),
 }
 
 /// One evaluated cycle: start x, end g = Φ(x), mismatch ‖g − x‖∞.
@@ -248,9 +256,9 @@ impl<M: Dynamics> Search<'_, M> {
             let rel = (INEXACT_FACTOR * mismatch).min(INEXACT_MAX);
             nm.tol = nm.tol.max(rel * nm.accel_scale);
         }
-        if accuracy == Accuracy::Predict {
+        if let Accuracy::Predict(gamma) = accuracy {
             nm.tol = nm.tol.max(INEXACT_MAX * nm.accel_scale);
-            nm = nm.dissipative(PREDICTOR_GAMMA);
+            nm = nm.dissipative(gamma);
         }
         let opts = Options {
             sensitivity,
@@ -416,6 +424,28 @@ impl<M: Dynamics> Search<'_, M> {
         }
     }
 
+    /// Predictor cycles with Newmark's γ (none on a warm start), then Newton
+    /// shooting, with the search's shooting state reset first.
+    fn predict_and_shoot(
+        &mut self,
+        mut x: DVector<f64>,
+        warm: bool,
+        gamma: f64,
+    ) -> Result<Result<Periodic, DVector<f64>>, PeriodicError> {
+        (self.reference, self.exact) = (None, None);
+        self.local.clear();
+        let predictor = if warm { 0 } else { PREDICTOR_CYCLES };
+        // Leave the shooting at least one cycle of what remains.
+        let left = self.set.max_cycles.saturating_sub(self.stats.cycles);
+        for _ in 0..predictor.min(left.saturating_sub(1)) {
+            x = self.eval_at(&x, false, Accuracy::Predict(gamma))?.g;
+        }
+        self.shooting = true;
+        let shot = self.shoot(x);
+        self.shooting = false;
+        shot
+    }
+
     /// Anderson mixing (`anderson`) or plain marching (`none`) from x.
     fn mix(&mut self, mut x: DVector<f64>, anderson_on: bool) -> Result<Periodic, PeriodicError> {
         let solver = if anderson_on {
@@ -549,18 +579,29 @@ pub fn steady_state_from<M: Dynamics>(
         Acceleration::None => search.mix(x, false),
         Acceleration::Anderson => search.mix(x, true),
         Acceleration::Shooting => {
-            let mut x = x;
-            let predictor = if start.is_some() { 0 } else { PREDICTOR_CYCLES };
-            // Leave the shooting at least one cycle of `max_cycles`.
-            for _ in 0..predictor.min(set.max_cycles.saturating_sub(1)) {
-                x = search.eval_at(&x, false, Accuracy::Predict)?.g;
+            // A warm start has no predictor, so one attempt; from rest,
+            // one per predictor. Then Anderson mixing from the best state
+            // an attempt handed over, else the last attempt's error.
+            let gammas = if start.is_some() {
+                &PREDICTOR_GAMMAS[..1]
+            } else {
+                &PREDICTOR_GAMMAS[..]
+            };
+            let (mut handed, mut error) = (None, None);
+            for (k, &gamma) in gammas.iter().enumerate() {
+                if k > 0 && !search.cycles_left() {
+                    break;
+                }
+                match search.predict_and_shoot(x.clone(), start.is_some(), gamma) {
+                    Ok(Ok(p)) => return Ok(p),
+                    Ok(Err(best)) => handed = handed.or(Some(best)),
+                    Err(e) => error = Some(e),
+                }
             }
-            search.shooting = true;
-            let shot = search.shoot(x)?;
-            search.shooting = false;
-            match shot {
-                Ok(p) => Ok(p),
-                Err(best) => search.mix(best, true),
+            match (handed, error) {
+                (Some(best), _) => search.mix(best, true),
+                (None, Some(e)) => Err(e),
+                (None, None) => unreachable!("every attempt returns or records"),
             }
         }
     }
