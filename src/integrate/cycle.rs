@@ -262,8 +262,14 @@ pub fn march(
     let mut prev = None;
     for k in 1..=steps {
         let plain = Newmark::extrapolate(&s, prev.as_ref());
-        let (wp, vp) = nm.predict(&s.w, &s.wd, &s.wdd);
-        let g = guess(k, (&wp, &vp), nm.coefficients()).unwrap_or(plain);
+        // The explicit part is needed only for a start from the reference.
+        let g = match reference {
+            Some(_) => {
+                let (wp, vp) = nm.predict(&s.w, &s.wd, &s.wdd);
+                guess(k, (&wp, &vp), nm.coefficients()).unwrap_or(plain)
+            }
+            None => plain,
+        };
         let st = match nm.step(model, &s, &g, &mut jac, sensitivity, stats) {
             Ok(st) => st,
             // Newton diverged from its start: once more from the other
