@@ -86,7 +86,7 @@ pub const PREDICTOR_GAMMAS: [f64; 2] = [PREDICTOR_GAMMA, 0.5];
 /// Initial trust radius of the Newton step (scaled units, ∞-norm).
 const TRUST_RADIUS: f64 = 0.5;
 /// Relative singular-value cutoff of the Newton solve.
-pub const SINGULAR_CUTOFF: f64 = 1e-9;
+pub const SINGULAR_CUTOFF: f64 = 1e-12;
 /// The Floquet multipliers may come from a monodromy built on a cycle that
 /// began this close (scaled ∞-norm) to the periodic state (the multipliers
 /// move by O(distance)); farther, the orbit's own cycle is run with it.

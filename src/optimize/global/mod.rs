@@ -96,7 +96,7 @@ const ROUNDS_PER_POLISH: usize = 2;
 /// this close to an earlier local solve is explored already.
 pub const SEED_RADIUS: f64 = 0.15;
 /// Seeds worse than the best by more than this share of |f_best| wait.
-pub const COMPETITIVE: f64 = 0.1;
+pub const COMPETITIVE: f64 = 0.2;
 /// Largest constraint violation of a polishing seed: a nearly feasible
 /// point of high objective often lies next to a feasible ridge.
 pub const NEAR_FEASIBLE: f64 = 0.15;
@@ -162,7 +162,7 @@ impl Solver for GlobalSolver {
                 let marked = runner.local_optima();
                 if let Some(seed) = runner.with_history(|h| seed(h, &bounds, &marked, &tried)) {
                     let from = runner.used();
-                    polish(runner, &bounds, &seed)?;
+                    polish(runner, &bounds, &seed, final_from)?;
                     tried.local.push(from..runner.used());
                     tried.seeds.push(bounds.to_unit(&seed));
                 }
@@ -190,14 +190,14 @@ fn polish_evaluations(n: usize) -> usize {
 
 /// Runs the trust region in the sub-box around `x` (problem coordinates),
 /// at most `polish_evaluations` per leg and `POLISH_LEGS` legs' worth in
-/// all. A leg ends early once its iterate reaches a face of the sub-box
+/// all, and never beyond evaluation `until` (the final refinement's share). A leg ends early once its iterate reaches a face of the sub-box
 /// that is not a face of the box (the basin goes on beyond it); the next
 /// leg re-centres the sub-box there and starts from the points already
 /// evaluated (no new initial design when enough lie near).
-fn polish(runner: &Runner<'_>, bounds: &Bounds, x: &[f64]) -> Result<(), OptError> {
+fn polish(runner: &Runner<'_>, bounds: &Bounds, x: &[f64], until: usize) -> Result<(), OptError> {
     let mut x = x.to_vec();
     let leg = polish_evaluations(bounds.dim());
-    let total = runner.used() + POLISH_LEGS * leg;
+    let total = (runner.used() + POLISH_LEGS * leg).min(until);
     for _ in 0..MAX_LEGS {
         if runner.used() >= total {
             break;
