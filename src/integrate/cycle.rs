@@ -59,6 +59,13 @@ pub struct Options<'a> {
     /// L_k = ∂ẅ_k/∂p_k at each instant (`Marched::local` of the reference
     /// or of an earlier cycle near it); empty for a zeroth-order start.
     pub local: &'a [Sens],
+    /// The factorised step matrices S_k of an earlier cycle at each instant
+    /// (`Marched::matrices`), each step's first Newton matrix in place of
+    /// the one carried over from the previous step: exact at the same
+    /// instant of a nearby cycle, so modified Newton contracts by O(|ΔX|)
+    /// (the carried one is a step Δt away, where the stiff modes have
+    /// turned); empty to carry the matrix over.
+    pub matrices: &'a [Jacobian],
 }
 
 impl Options<'_> {
@@ -88,6 +95,9 @@ pub struct Marched {
     /// The step sensitivities L_k = ∂ẅ_k/∂(w_p, ẇ_p) = −S⁻¹ (∂f/∂w, ∂f/∂ẇ)
     /// at t = 0, Δt, …, T (empty without sensitivities).
     pub local: Vec<Sens>,
+    /// The exact step matrices S_k at t = 0, Δt, …, T, factorised (empty
+    /// without sensitivities; the tangent propagation builds them anyway).
+    pub matrices: Vec<Jacobian>,
 }
 
 impl Marched {
@@ -235,7 +245,7 @@ pub fn march(
     let sensitivity = opts.sensitivity;
     let reference = opts.reference.filter(|r| r.states.len() == steps);
     let guess = |k: usize, p: (&DofVec, &DofVec), c| reference.map(|r| r.guess(k, opts.local, p, c));
-    let mut j0 = None;
+    let mut j0 = opts.matrices.first().cloned();
     let first = nm
         .initial(
             model,
@@ -249,12 +259,14 @@ pub fn march(
         .map_err(err(0))?;
     let mut tan = sensitivity.then(|| Tangents::start(model));
     let mut local = Vec::with_capacity(if sensitivity { steps + 1 } else { 0 });
+    let mut matrices = Vec::with_capacity(local.capacity());
     if let Some(tg) = tan.as_mut() {
         let (w, wd) = (tg.w, tg.wd);
         local.push(
             tg.advance(model, &first, &j0, (w, wd), (0.0, 0.0))
                 .ok_or(singular(0))?,
         );
+        matrices.extend(j0.clone());
     }
     let mut s = first.state;
     let mut states = Vec::with_capacity(steps);
@@ -270,6 +282,9 @@ pub fn march(
             }
             None => plain,
         };
+        if let Some(m) = opts.matrices.get(k) {
+            jac = Some(m.clone());
+        }
         let st = match nm.step(model, &s, &g, &mut jac, sensitivity, stats) {
             Ok(st) => st,
             // Newton diverged from its start: once more from the other
@@ -288,6 +303,7 @@ pub fn march(
                 tg.advance(model, &st, &jac, explicit, nm.coefficients())
                     .ok_or(singular(k))?,
             );
+            matrices.extend(jac.clone());
         }
         prev = Some(s.wdd);
         states.push(st.state);
@@ -299,5 +315,6 @@ pub fn march(
         states,
         monodromy: tan.map(|t| t.monodromy()),
         local,
+        matrices,
     })
 }

@@ -11,7 +11,9 @@
 //!   monodromy matrix M = ∂Φ/∂X from tangent propagation
 //!   ([`super::cycle::run`] with [`super::cycle::Options::with_monodromy`]):
 //!   (M − I) ΔX = −G(X). [`PREDICTOR_CYCLES`] cycles from rest predict X,
-//!   marched with the dissipative Newmark rule γ = [`PREDICTOR_GAMMA`]:
+//!   marched with a quarter of the steps ([`predictor_steps`]: X is a state
+//!   at t = 0, whatever the step) and the dissipative Newmark rule
+//!   γ = [`PREDICTOR_GAMMA`]:
 //!   it damps the start-up ringing of the stiff plate modes (ωΔt of 1–3,
 //!   undamped by the average-acceleration rule), which otherwise costs
 //!   ~6 Newton iterations per step and leaves the predicted X far from
@@ -48,7 +50,7 @@ use nalgebra::{DMatrix, DVector};
 
 use super::anderson::Anderson;
 use super::cycle::{march, CycleError, Marched, Monodromy, Options, Sens, NX};
-use super::newmark::Newmark;
+use super::newmark::{Jacobian, Newmark};
 use super::record::Stats;
 use crate::params::Acceleration;
 use super::dynamics::Dynamics;
@@ -73,6 +75,17 @@ const GIVE_UP_MIXING: usize = 25;
 
 /// Plain cycles from rest before the first Newton step.
 pub const PREDICTOR_CYCLES: usize = 4;
+/// The predictor cycles take 1/`PREDICTOR_COARSENING` of the steps per
+/// cycle, but at least [`PREDICTOR_MIN_STEPS`] (never more than the cycle's).
+pub const PREDICTOR_COARSENING: usize = 4;
+/// The fewest steps per predictor cycle.
+pub const PREDICTOR_MIN_STEPS: usize = 100;
+
+/// Steps per predictor cycle for cycles of `steps` steps.
+pub fn predictor_steps(steps: usize) -> usize {
+    (steps / PREDICTOR_COARSENING).max(PREDICTOR_MIN_STEPS.min(steps))
+}
+
 /// Keep the monodromy (chord iteration) while ‖G‖ shrinks by this per cycle.
 pub const CHORD_RATIO: f64 = 0.1;
 /// Newmark's γ in the predictor cycles (β = (γ + ½)²/4): numerical
@@ -199,6 +212,9 @@ struct Search<'a, M> {
     /// the last shooting cycle; only the starts depend on it).
     reference: Option<Marched>,
     local: Vec<Sens>,
+    /// The step matrices of the last cycle marched with tangents (each
+    /// step's first Newton matrix in later cycles, [`Options::matrices`]).
+    matrices: Vec<Jacobian>,
     /// The last exact monodromy and the scaled start it was built from.
     exact: Option<(Monodromy, DVector<f64>)>,
     /// Whether the shooting (not the predictor or the fallback) is running.
@@ -214,9 +230,10 @@ enum Accuracy {
     /// the step tolerance is [`INEXACT_FACTOR`] × this mismatch, within
     /// [full, [`INEXACT_MAX`]] (relative to the acceleration scale).
     Steer(f64),
-    /// A predictor cycle from rest: the loosest steering tolerance, and
-    /// Newmark's rule with this γ ([`PREDICTOR_GAMMAS`]).
-    Predict(f64),
+    /// A predictor cycle from rest: the loosest steering tolerance,
+    /// Newmark's rule with this γ ([`PREDICTOR_GAMMAS`]) and this many
+    /// steps ([`predictor_steps`], or the cycle's where those fail).
+    Predict { gamma: f64, steps: usize },
 }
 
 /// One evaluated cycle: start x, end g = Φ(x), mismatch ‖g − x‖∞.
@@ -256,19 +273,23 @@ impl<M: Dynamics> Search<'_, M> {
             let rel = (INEXACT_FACTOR * mismatch).min(INEXACT_MAX);
             nm.tol = nm.tol.max(rel * nm.accel_scale);
         }
-        if let Accuracy::Predict(gamma) = accuracy {
+        let mut steps = self.set.steps_per_cycle;
+        if let Accuracy::Predict { gamma, steps: n } = accuracy {
             nm.tol = nm.tol.max(INEXACT_MAX * nm.accel_scale);
+            steps = n;
+            nm.dt = self.model.period() / steps as f64;
             nm = nm.dissipative(gamma);
         }
         let opts = Options {
             sensitivity,
             reference: self.reference.as_ref(),
             local: &self.local,
+            matrices: if steps == self.set.steps_per_cycle { &self.matrices } else { &[] },
         };
         let c = march(
             self.model,
             &nm,
-            self.set.steps_per_cycle,
+            steps,
             (&w0, &wd0),
             opts,
             &mut self.stats,
@@ -281,6 +302,7 @@ impl<M: Dynamics> Search<'_, M> {
             self.reference = Some(c.clone());
             if sensitivity {
                 self.local.clone_from(&c.local);
+                self.matrices.clone_from(&c.matrices);
             }
         }
         self.stats.cycles = cycle;
@@ -434,11 +456,32 @@ impl<M: Dynamics> Search<'_, M> {
     ) -> Result<Result<Periodic, DVector<f64>>, PeriodicError> {
         (self.reference, self.exact) = (None, None);
         self.local.clear();
+        self.matrices.clear();
         let predictor = if warm { 0 } else { PREDICTOR_CYCLES };
-        // Leave the shooting at least one cycle of what remains.
-        let left = self.set.max_cycles.saturating_sub(self.stats.cycles);
-        for _ in 0..predictor.min(left.saturating_sub(1)) {
-            x = self.eval_at(&x, false, Accuracy::Predict(gamma))?.g;
+        let full = self.set.steps_per_cycle;
+        // Coarse predictor cycles; where one of their steps fails (too
+        // long a step for a large motion), the predictor starts over with
+        // the full steps.
+        let start = x.clone();
+        for steps in [predictor_steps(full), full] {
+            x = start.clone();
+            let mut failed = None;
+            // Leave the shooting at least one cycle of what remains.
+            let left = self.set.max_cycles.saturating_sub(self.stats.cycles);
+            for _ in 0..predictor.min(left.saturating_sub(1)) {
+                match self.eval_at(&x, false, Accuracy::Predict { gamma, steps }) {
+                    Ok(e) => x = e.g,
+                    Err(e) => {
+                        failed = Some(e);
+                        break;
+                    }
+                }
+            }
+            match failed {
+                None => break,
+                Some(e) if steps == full || predictor_steps(full) == full => return Err(e),
+                Some(_) => {}
+            }
         }
         self.shooting = true;
         let shot = self.shoot(x);
@@ -570,6 +613,7 @@ pub fn steady_state_from<M: Dynamics>(
         stats: Stats::default(),
         reference: None,
         local: Vec::new(),
+        matrices: Vec::new(),
         exact: None,
         shooting: false,
     };
