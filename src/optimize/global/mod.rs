@@ -97,6 +97,10 @@ const ROUNDS_PER_POLISH: usize = 2;
 pub const SEED_RADIUS: f64 = 0.15;
 /// Seeds worse than the best by more than this share of |f_best| wait.
 pub const COMPETITIVE: f64 = 0.2;
+/// A feasible point at least this unit distance from every local solve's
+/// end and every earlier seed is a seed however poor it is (when no
+/// competitive seed is left): it may lie in an unexplored basin.
+pub const FAR_SEED: f64 = 0.5;
 /// Largest constraint violation of a polishing seed: a nearly feasible
 /// point of high objective often lies next to a feasible ridge.
 pub const NEAR_FEASIBLE: f64 = 0.15;
@@ -510,7 +514,12 @@ fn seed(history: &[Record], bounds: &Bounds, marked: &[usize], tried: &Tried) ->
             distance(u, e) >= SEED_RADIUS || (*feasible && f > fe && distance(u, e) > 1e-3)
         }) && nearest(u, &tried.seeds) >= SEED_RADIUS;
         let competitive = best == f64::NEG_INFINITY || *f >= best - COMPETITIVE * best.abs();
-        (isolated && fresh && competitive).then_some(-f)
+        // A feasible point far from every basin explored so far may lead
+        // to another one, however poor it is itself.
+        let far = *feasible
+            && explored.iter().all(|(e, _)| distance(u, e) >= FAR_SEED)
+            && nearest(u, &tried.seeds) >= FAR_SEED;
+        (isolated && fresh && (competitive || far)).then_some(-f)
     })?;
     Some(bounds.from_unit(&candidates[i].0))
 }
