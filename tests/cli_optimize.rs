@@ -76,7 +76,7 @@ fn out_dir_has_summary_history_and_plot() {
         &std::fs::read_to_string(out.join("summary.json")).expect("summary.json"),
     )
     .expect("summary.json is JSON");
-    assert_eq!(summary["method"], "surrogate", "the file's method");
+    assert_eq!(summary["method"], "global", "the file's method");
     // The analysis of the best point: alternatives (the first is the best),
     // bounds, active constraints, and two extra simulations per variable.
     if summary["feasible"] == true {

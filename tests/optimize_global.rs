@@ -9,11 +9,10 @@
 //!   region's local solve, so it reaches 1e-4 within twice the surrogate
 //!   method's evaluations (the issue's target), measured here for both.
 //! - The wing (hawkmoth benchmark, small numerics 10 strips × 100 steps per
-//!   cycle, min lift 0.02 N, the shipped box): with net power two seeds end
-//!   within 1 % PL of each other in 100 evaluations, and one seed gives the
-//!   same history on 1 and 2 threads; with positive power seed 4 reaches
-//!   1 % of the best PL of the positive benchmark (seeds 2–4 do, seeds 1
-//!   and 5 do not: docs/optimizers.md).
+//!   cycle, min lift 0.02 N, the shipped box): with net and with positive
+//!   power every seed tried ends within 1 % of the best PL any method
+//!   found in 100 evaluations, and one seed gives the same history on 1
+//!   and 2 threads.
 
 use flapopt::io::problem::HAWKMOTH_BENCHMARK;
 use flapopt::io::{parse_overrides, ProblemFile};
@@ -125,42 +124,43 @@ fn wing_run(power: &str, seed: u64, budget: usize) -> OptResult {
     optimize(&d, &s, None).expect("valid settings")
 }
 
-#[test]
-fn wing_answer_does_not_depend_on_the_seed() {
-    let pl: Vec<f64> = [1, 2]
-        .iter()
-        .map(|&seed| {
-            let r = wing_run("net", seed, 100);
-            assert!(r.evaluations <= 100);
-            r.best_record()
-                .and_then(|b| b.objective())
-                .expect("a feasible design")
-        })
-        .collect();
-    let top = pl.iter().copied().fold(f64::NEG_INFINITY, f64::max);
-    for (k, p) in pl.iter().enumerate() {
-        assert!(*p >= 0.99 * top, "seed {}: PL {p} < 0.99 × {top}", k + 1);
+/// Best PL with net and with positive power on small numerics: the best of
+/// every run of `cargo run --release --example optimize_benchmark --
+/// --small [--power positive] --seeds 5` (docs/optimize_benchmark_small.md,
+/// docs/optimize_benchmark_small_positive.md; PSO's 600 evaluations
+/// included). Positive: k_φ on its lower bound 3e-3 N·m/rad, amplitude
+/// ≈ 41°; net: k_φ ≈ 1e-2, amplitude ≈ 52°.
+const NET_BEST_PL: f64 = 0.22658;
+const POSITIVE_BEST_PL: f64 = 0.21978;
+
+/// Every seed tried ends within 1 % of the best PL of its power convention
+/// in 100 evaluations (the target of issue 10).
+fn seeds_reach(power: &str, best: f64) {
+    for seed in SEEDS {
+        let r = wing_run(power, seed, 100);
+        assert!(r.evaluations <= 100);
+        let pl = r
+            .best_record()
+            .and_then(|b| b.objective())
+            .expect("a feasible design");
+        assert!(
+            pl >= 0.99 * best,
+            "{power} power, seed {seed}: PL {pl} < 0.99 × {best}"
+        );
     }
 }
 
-/// Best PL with positive power on small numerics: the best of every run of
-/// `cargo run --release --example optimize_benchmark -- --small --power
-/// positive` (docs/optimize_benchmark_small_positive.md: global seed 3
-/// 0.21971), at k_φ on its lower bound 3e-3 N·m/rad, amplitude ≈ 41°.
-const POSITIVE_BEST_PL: f64 = 0.21971;
-
-/// The global method can leave the stiff-k_φ basin (PL 0.2041) for the
-/// low-k_φ one under positive power: seed 4 does (so do seeds 2 and 3;
-/// seeds 1 and 5 do not, docs/optimizers.md).
 #[test]
-fn positive_power_global_can_leave_the_stiff_basin() {
-    let r = wing_run("positive", 4, 100);
-    let best = r.best_record().expect("a feasible design");
-    let pl = best.objective().expect("feasible");
-    assert!(
-        pl >= 0.99 * POSITIVE_BEST_PL,
-        "PL {pl} < 0.99 × {POSITIVE_BEST_PL}"
-    );
+fn wing_answer_does_not_depend_on_the_seed_with_net_power() {
+    seeds_reach("net", NET_BEST_PL);
+}
+
+/// Under positive power the best design sits in a narrow basin at the k_φ
+/// bound, away from the stiff basin (PL 0.2041) where a local solve from
+/// the box centre ends.
+#[test]
+fn wing_answer_does_not_depend_on_the_seed_with_positive_power() {
+    seeds_reach("positive", POSITIVE_BEST_PL);
 }
 
 #[test]

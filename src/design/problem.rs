@@ -696,8 +696,8 @@ mod tests {
         let p = problem(HAWKMOTH_BENCHMARK, &[]);
         let spec = p.optimize.as_ref();
         let r = RunChoice::resolve(spec, &RunChoice::default()).unwrap();
-        assert_eq!(r.method, Some(Method::Surrogate));
-        assert_eq!((r.budget, r.seed), (Some(60), Some(1)));
+        assert_eq!(r.method, Some(Method::Global));
+        assert_eq!((r.budget, r.seed), (Some(100), Some(1)));
         let cli = RunChoice {
             method: Some(Method::Pso),
             budget: Some(10),

@@ -83,8 +83,11 @@ impl FromStr for Method {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default)]
 pub struct Settings {
+    /// The optimizer; default `global` (one basin per local solve is not
+    /// enough on multimodal problems, docs/optimizers.md).
     pub method: Method,
-    /// Maximum number of real (non-memoised) evaluations; never exceeded.
+    /// Maximum number of real (non-memoised) evaluations; never exceeded
+    /// (default 100, the global method's budget on the wing).
     pub budget: usize,
     /// Seed of every random choice (PSO swarm); equal seeds give equal runs.
     pub seed: u64,
@@ -108,8 +111,8 @@ pub struct Settings {
 impl Default for Settings {
     fn default() -> Self {
         Settings {
-            method: Method::Surrogate,
-            budget: 200,
+            method: Method::Global,
+            budget: 100,
             seed: 0,
             tol: 1e-6,
             start: None,

@@ -45,10 +45,14 @@
 //!    not within `SEED_RADIUS` of an earlier seed or of a local solve's end
 //!    (unless feasible and better than that end: a better point near a local
 //!    maximum lies in another basin), and within `COMPETITIVE` (relative) of
-//!    the best feasible objective. The trust-region surrogate polishes it
+//!    the best feasible objective or, if feasible, at least `FAR_SEED` from
+//!    every local solve's end and every earlier seed (an unexplored region:
+//!    its own objective says little about the basin's best). The best
+//!    objective among them is polished. The trust-region surrogate polishes it
 //!    restricted to the sub-box of half-width `POLISH_BOX` around it (so it
 //!    stays in its basin), for at most `polish_evaluations` = 6n
-//!    evaluations per leg and `POLISH_LEGS` legs' worth in all; a leg stops
+//!    evaluations per leg and `POLISH_LEGS` legs' worth in all (never into
+//!    the final refinement's share); a leg stops
 //!    as soon as its iterate reaches a face of the sub-box that is not a
 //!    face of the box (the basin goes on), the sub-box moves there and the
 //!    solve goes on (at most `MAX_LEGS` legs), from the points already
@@ -96,7 +100,7 @@ const ROUNDS_PER_POLISH: usize = 2;
 /// this close to an earlier local solve is explored already.
 pub const SEED_RADIUS: f64 = 0.15;
 /// Seeds worse than the best by more than this share of |f_best| wait.
-pub const COMPETITIVE: f64 = 0.2;
+pub const COMPETITIVE: f64 = 0.1;
 /// A feasible point at least this unit distance from every local solve's
 /// end and every earlier seed is a seed however poor it is (when no
 /// competitive seed is left): it may lie in an unexplored basin.
