@@ -383,7 +383,7 @@ mod tests {
         assert_eq!(summary["best"]["variables"]["amplitude_deg"], 55.0);
         assert_eq!(summary["feasible_evaluations"], 5);
         assert_eq!(summary["constraints"][0]["kind"], "min_lift_n");
-        assert_eq!(summary["problem"]["optimize"]["budget"], 60);
+        assert_eq!(summary["problem"]["optimize"]["budget"], 100);
         assert_eq!(summary["version"], VERSION);
 
         let csv = std::fs::read_to_string(&files[1]).unwrap();
