@@ -359,7 +359,7 @@ fn optima_section(cfg: &Config, optima: &[Optimum], lift: f64, seconds: f64) -> 
         "Each case optimised over its own variables with `Method::Global` (seed 1; budget {} rigid, {} compliant) \
          at {} strips × {} steps per cycle, then re-simulated at the file's numerics (50 strips, 400 steps), \
          which the table shows ({:.0} s for the four runs). The net-power runs start from the file's start point, the positive-power runs \
-         from the same thorax's net optimum (the positive-power landscape traps the global method in the stiff-k_φ basin otherwise, docs/optimizers.md). \
+         from the same thorax's net optimum (a start kept from when the global method from the file's start point often ended in the stiff-k_φ basin under positive power; it no longer does, docs/optimizers.md). \
          PL is in the case's own convention (L̄/P̄ for net, L̄/P̄₊ for positive), 'other PL' in the other one; \
          lag is φ_w's first-harmonic lag behind the driver φ.\n",
         cfg.budget_rigid, cfg.budget_compliant, cfg.strips, cfg.steps, seconds
