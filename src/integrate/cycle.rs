@@ -64,7 +64,7 @@ pub struct Options<'a> {
     /// the one carried over from the previous step: exact at the same
     /// instant of a nearby cycle, so modified Newton contracts by O(|ΔX|)
     /// (the carried one is a step Δt away, where the stiff modes have
-    /// turned); empty to carry the matrix over.
+    /// turned); empty (or of another step count) to carry the matrix over.
     pub matrices: &'a [Jacobian],
 }
 
@@ -244,8 +244,13 @@ pub fn march(
     };
     let sensitivity = opts.sensitivity;
     let reference = opts.reference.filter(|r| r.states.len() == steps);
+    let given = if opts.matrices.len() == steps + 1 {
+        opts.matrices
+    } else {
+        &[]
+    };
     let guess = |k: usize, p: (&DofVec, &DofVec), c| reference.map(|r| r.guess(k, opts.local, p, c));
-    let mut j0 = opts.matrices.first().cloned();
+    let mut j0 = given.first().cloned();
     let first = nm
         .initial(
             model,
@@ -282,7 +287,7 @@ pub fn march(
             }
             None => plain,
         };
-        if let Some(m) = opts.matrices.get(k) {
+        if let Some(m) = given.get(k) {
             jac = Some(m.clone());
         }
         let st = match nm.step(model, &s, &g, &mut jac, sensitivity, stats) {

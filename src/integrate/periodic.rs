@@ -284,7 +284,7 @@ impl<M: Dynamics> Search<'_, M> {
             sensitivity,
             reference: self.reference.as_ref(),
             local: &self.local,
-            matrices: if steps == self.set.steps_per_cycle { &self.matrices } else { &[] },
+            matrices: &self.matrices,
         };
         let c = march(
             self.model,
