@@ -271,7 +271,7 @@ pub fn march(
             tg.advance(model, &first, &j0, (w, wd), (0.0, 0.0))
                 .ok_or(singular(0))?,
         );
-        matrices.extend(j0.clone());
+        matrices.extend(j0);
     }
     let mut s = first.state;
     let mut states = Vec::with_capacity(steps);

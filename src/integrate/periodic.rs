@@ -446,6 +446,24 @@ impl<M: Dynamics> Search<'_, M> {
         }
     }
 
+    /// `count` predictor cycles of `steps` steps with Newmark's γ from x
+    /// (fewer when the cycle budget is short: the shooting keeps at least
+    /// one cycle of what remains); the predicted cycle-start state.
+    fn predict(
+        &mut self,
+        x: &DVector<f64>,
+        gamma: f64,
+        steps: usize,
+        count: usize,
+    ) -> Result<DVector<f64>, PeriodicError> {
+        let left = self.set.max_cycles.saturating_sub(self.stats.cycles);
+        let mut x = x.clone();
+        for _ in 0..count.min(left.saturating_sub(1)) {
+            x = self.eval_at(&x, false, Accuracy::Predict { gamma, steps })?.g;
+        }
+        Ok(x)
+    }
+
     /// Predictor cycles with Newmark's γ (none on a warm start), then Newton
     /// shooting, with the search's shooting state reset first.
     fn predict_and_shoot(
@@ -459,29 +477,17 @@ impl<M: Dynamics> Search<'_, M> {
         self.matrices.clear();
         let predictor = if warm { 0 } else { PREDICTOR_CYCLES };
         let full = self.set.steps_per_cycle;
-        // Coarse predictor cycles; where one of their steps fails (too
-        // long a step for a large motion), the predictor starts over with
-        // the full steps.
-        let start = x.clone();
-        for steps in [predictor_steps(full), full] {
-            x = start.clone();
-            let mut failed = None;
-            // Leave the shooting at least one cycle of what remains.
-            let left = self.set.max_cycles.saturating_sub(self.stats.cycles);
-            for _ in 0..predictor.min(left.saturating_sub(1)) {
-                match self.eval_at(&x, false, Accuracy::Predict { gamma, steps }) {
-                    Ok(e) => x = e.g,
-                    Err(e) => {
-                        failed = Some(e);
-                        break;
-                    }
+        let coarse = predictor_steps(full);
+        if predictor > 0 {
+            // Coarse predictor cycles; where one of their steps fails (too
+            // long a step for a large motion), the predictor starts over
+            // with the full steps.
+            x = match self.predict(&x, gamma, coarse, predictor) {
+                Err(PeriodicError::Step { .. }) if coarse != full => {
+                    self.predict(&x, gamma, full, predictor)?
                 }
-            }
-            match failed {
-                None => break,
-                Some(e) if steps == full || predictor_steps(full) == full => return Err(e),
-                Some(_) => {}
-            }
+                other => other?,
+            };
         }
         self.shooting = true;
         let shot = self.shoot(x);

@@ -47,10 +47,10 @@
 //!    maximum lies in another basin), and within `COMPETITIVE` (relative) of
 //!    the best feasible objective or, if feasible, at least `FAR_SEED` from
 //!    every local solve's end and every earlier seed (an unexplored region:
-//!    its own objective says little about the basin's best). The best
-//!    objective among them is polished. The trust-region surrogate polishes it
-//!    restricted to the sub-box of half-width `POLISH_BOX` around it (so it
-//!    stays in its basin), for at most `polish_evaluations` = 6n
+//!    its own objective says little about the basin's best). The
+//!    trust-region surrogate polishes the best of them, restricted to the
+//!    sub-box of half-width `POLISH_BOX` around it (so it stays in its
+//!    basin), for at most `polish_evaluations` = 6n
 //!    evaluations per leg and `POLISH_LEGS` legs' worth in all (never into
 //!    the final refinement's share); a leg stops
 //!    as soon as its iterate reaches a face of the sub-box that is not a
@@ -198,7 +198,8 @@ fn polish_evaluations(n: usize) -> usize {
 
 /// Runs the trust region in the sub-box around `x` (problem coordinates),
 /// at most `polish_evaluations` per leg and `POLISH_LEGS` legs' worth in
-/// all, and never beyond evaluation `until` (the final refinement's share). A leg ends early once its iterate reaches a face of the sub-box
+/// all, and never beyond evaluation `until` (the final refinement's
+/// share). A leg ends early once its iterate reaches a face of the sub-box
 /// that is not a face of the box (the basin goes on beyond it); the next
 /// leg re-centres the sub-box there and starts from the points already
 /// evaluated (no new initial design when enough lie near).
