@@ -72,6 +72,7 @@ pub struct Term {
 
 /// α_e = atan2(|V|, |U|) ∈ [0, π/2], via the one-argument arctangent of a
 /// ratio ≤ 1.
+#[inline(always)]
 fn effective_angle<S: Real>(m: &StripMotion<S>) -> S {
     let (va, ua) = (m.v.abs(), m.u.abs());
     if va <= ua {
@@ -118,7 +119,7 @@ impl Aero {
     /// (what the residual needs), with the constant factors precomputed and
     /// the translational force written as −½ρ C_N' c V √(U² + V²)
     /// (= −sgn V ½ρ (U² + V²) C_N' sin α_e c).
-    #[inline]
+    #[inline(always)]
     pub fn strip_load<S: Real>(&self, m: &StripMotion<S>) -> StripLoad<S> {
         let c = self.chord;
         let [k_tr, k_rot, k_cc, k_cn, k_ar] = self.k;

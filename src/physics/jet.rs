@@ -46,23 +46,23 @@ pub trait Real:
 }
 
 impl Real for f64 {
-    #[inline]
+    #[inline(always)]
     fn re(self) -> f64 {
         self
     }
-    #[inline]
+    #[inline(always)]
     fn sin_cos(self) -> (f64, f64) {
         super::sin_cos(self)
     }
-    #[inline]
+    #[inline(always)]
     fn sqrt(self) -> f64 {
         f64::sqrt(self)
     }
-    #[inline]
+    #[inline(always)]
     fn atan(self) -> f64 {
         f64::atan(self)
     }
-    #[inline]
+    #[inline(always)]
     fn abs(self) -> f64 {
         f64::abs(self)
     }
@@ -84,7 +84,7 @@ impl<const N: usize> Jet<N> {
     }
 
     /// v + d'·x with the derivative scaled: the chain rule g(x)' = g'(x) x'.
-    #[inline]
+    #[inline(always)]
     fn chain(self, v: f64, slope: f64) -> Jet<N> {
         Jet {
             v,
@@ -94,7 +94,7 @@ impl<const N: usize> Jet<N> {
 }
 
 impl<const N: usize> From<f64> for Jet<N> {
-    #[inline]
+    #[inline(always)]
     fn from(v: f64) -> Self {
         Jet { v, d: [0.0; N] }
     }
@@ -108,7 +108,7 @@ impl<const N: usize> PartialOrd for Jet<N> {
 
 impl<const N: usize> Add for Jet<N> {
     type Output = Self;
-    #[inline]
+    #[inline(always)]
     fn add(self, o: Self) -> Self {
         Jet {
             v: self.v + o.v,
@@ -119,7 +119,7 @@ impl<const N: usize> Add for Jet<N> {
 
 impl<const N: usize> Sub for Jet<N> {
     type Output = Self;
-    #[inline]
+    #[inline(always)]
     fn sub(self, o: Self) -> Self {
         Jet {
             v: self.v - o.v,
@@ -131,7 +131,7 @@ impl<const N: usize> Sub for Jet<N> {
 impl<const N: usize> Mul for Jet<N> {
     type Output = Self;
     /// The product rule (uv)' = u'v + v'u.
-    #[inline]
+    #[inline(always)]
     #[allow(clippy::suspicious_arithmetic_impl)]
     fn mul(self, o: Self) -> Self {
         Jet {
@@ -143,7 +143,7 @@ impl<const N: usize> Mul for Jet<N> {
 
 impl<const N: usize> Div for Jet<N> {
     type Output = Self;
-    #[inline]
+    #[inline(always)]
     fn div(self, o: Self) -> Self {
         let inv = 1.0 / o.v;
         let v = self.v * inv;
@@ -156,21 +156,21 @@ impl<const N: usize> Div for Jet<N> {
 
 impl<const N: usize> Neg for Jet<N> {
     type Output = Self;
-    #[inline]
+    #[inline(always)]
     fn neg(self) -> Self {
         self.chain(-self.v, -1.0)
     }
 }
 
 impl<const N: usize> AddAssign for Jet<N> {
-    #[inline]
+    #[inline(always)]
     fn add_assign(&mut self, o: Self) {
         *self = *self + o;
     }
 }
 
 impl<const N: usize> SubAssign for Jet<N> {
-    #[inline]
+    #[inline(always)]
     fn sub_assign(&mut self, o: Self) {
         *self = *self - o;
     }
@@ -178,7 +178,7 @@ impl<const N: usize> SubAssign for Jet<N> {
 
 impl<const N: usize> Add<f64> for Jet<N> {
     type Output = Self;
-    #[inline]
+    #[inline(always)]
     fn add(mut self, o: f64) -> Self {
         self.v += o;
         self
@@ -187,7 +187,7 @@ impl<const N: usize> Add<f64> for Jet<N> {
 
 impl<const N: usize> Sub<f64> for Jet<N> {
     type Output = Self;
-    #[inline]
+    #[inline(always)]
     fn sub(mut self, o: f64) -> Self {
         self.v -= o;
         self
@@ -196,7 +196,7 @@ impl<const N: usize> Sub<f64> for Jet<N> {
 
 impl<const N: usize> Mul<f64> for Jet<N> {
     type Output = Self;
-    #[inline]
+    #[inline(always)]
     fn mul(self, o: f64) -> Self {
         self.chain(self.v * o, o)
     }
@@ -204,32 +204,32 @@ impl<const N: usize> Mul<f64> for Jet<N> {
 
 impl<const N: usize> Div<f64> for Jet<N> {
     type Output = Self;
-    #[inline]
+    #[inline(always)]
     fn div(self, o: f64) -> Self {
         self * (1.0 / o)
     }
 }
 
 impl<const N: usize> Real for Jet<N> {
-    #[inline]
+    #[inline(always)]
     fn re(self) -> f64 {
         self.v
     }
-    #[inline]
+    #[inline(always)]
     fn sin_cos(self) -> (Self, Self) {
         let (s, c) = super::sin_cos(self.v);
         (self.chain(s, c), self.chain(c, -s))
     }
-    #[inline]
+    #[inline(always)]
     fn sqrt(self) -> Self {
         let r = self.v.sqrt();
         self.chain(r, if r > 0.0 { 0.5 / r } else { 0.0 })
     }
-    #[inline]
+    #[inline(always)]
     fn atan(self) -> Self {
         self.chain(self.v.atan(), 1.0 / (1.0 + self.v * self.v))
     }
-    #[inline]
+    #[inline(always)]
     fn abs(self) -> Self {
         let s = if self.v > 0.0 {
             1.0
@@ -251,17 +251,17 @@ pub struct V3<S> {
 }
 
 impl<S: Real> V3<S> {
-    #[inline]
+    #[inline(always)]
     pub fn new(x: S, y: S, z: S) -> V3<S> {
         V3 { x, y, z }
     }
-    #[inline]
+    #[inline(always)]
     pub fn zeros() -> V3<S> {
         let z = S::from(0.0);
         V3 { x: z, y: z, z }
     }
     /// e_x.
-    #[inline]
+    #[inline(always)]
     pub fn ex() -> V3<S> {
         let z = S::from(0.0);
         V3 {
@@ -270,15 +270,15 @@ impl<S: Real> V3<S> {
             z,
         }
     }
-    #[inline]
+    #[inline(always)]
     pub fn dot(&self, o: &V3<S>) -> S {
         self.x * o.x + self.y * o.y + self.z * o.z
     }
-    #[inline]
+    #[inline(always)]
     pub fn norm_squared(&self) -> S {
         self.dot(self)
     }
-    #[inline]
+    #[inline(always)]
     pub fn cross(&self, o: &V3<S>) -> V3<S> {
         V3 {
             x: self.y * o.z - self.z * o.y,
@@ -287,7 +287,7 @@ impl<S: Real> V3<S> {
         }
     }
     /// Multiply by a constant.
-    #[inline]
+    #[inline(always)]
     pub fn scale(&self, k: f64) -> V3<S> {
         V3::new(self.x * k, self.y * k, self.z * k)
     }
@@ -301,7 +301,7 @@ impl V3<f64> {
 
 impl<S: Real> Add for V3<S> {
     type Output = Self;
-    #[inline]
+    #[inline(always)]
     fn add(self, o: Self) -> Self {
         V3::new(self.x + o.x, self.y + o.y, self.z + o.z)
     }
@@ -309,7 +309,7 @@ impl<S: Real> Add for V3<S> {
 
 impl<S: Real> Sub for V3<S> {
     type Output = Self;
-    #[inline]
+    #[inline(always)]
     fn sub(self, o: Self) -> Self {
         V3::new(self.x - o.x, self.y - o.y, self.z - o.z)
     }
@@ -317,7 +317,7 @@ impl<S: Real> Sub for V3<S> {
 
 impl<S: Real> Neg for V3<S> {
     type Output = Self;
-    #[inline]
+    #[inline(always)]
     fn neg(self) -> Self {
         V3::new(-self.x, -self.y, -self.z)
     }
@@ -325,14 +325,14 @@ impl<S: Real> Neg for V3<S> {
 
 impl<S: Real> Mul<S> for V3<S> {
     type Output = Self;
-    #[inline]
+    #[inline(always)]
     fn mul(self, k: S) -> Self {
         V3::new(self.x * k, self.y * k, self.z * k)
     }
 }
 
 impl<S: Real> AddAssign for V3<S> {
-    #[inline]
+    #[inline(always)]
     fn add_assign(&mut self, o: Self) {
         *self = *self + o;
     }

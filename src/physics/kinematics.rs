@@ -35,6 +35,7 @@ pub struct Frame<S = f64> {
 }
 
 impl<S: Real> Frame<S> {
+    #[inline(always)]
     pub fn new(w: &[S; NDOF], wd: &[S; NDOF]) -> Frame<S> {
         let (sa, ca) = w[dof::ALPHA].sin_cos();
         let zero = S::from(0.0);
@@ -103,6 +104,7 @@ struct Pose<S> {
 }
 
 impl<S: Real> Pose<S> {
+    #[inline(always)]
     fn new(g: &Geom, st: &Station, w: &[S; NDOF], wd: &[S; NDOF]) -> Pose<S> {
         let nn = st.shape.n;
         let x0 = st.x0;
@@ -306,6 +308,7 @@ impl NormalKin<f64> {
 ///
 /// where ṗ0 × e_n = s x0 ζ̇ sin η m − x0 ṡ p1 (from ∂p0/∂ζ = s x0 m_ζ,
 /// m_ζ × e_n = sin η m, m × e_n = −p1) and e_n·p0 = −r0 sin ζ cos η.
+#[inline(always)]
 pub fn normal<S: Real>(
     g: &Geom,
     st: &Station,
@@ -351,6 +354,7 @@ pub fn normal<S: Real>(
 }
 
 impl<S: Real> Local<S> {
+    #[inline(always)]
     pub fn new(g: &Geom, st: &Station, w: &[S; NDOF], wd: &[S; NDOF]) -> Local<S> {
         let Pose {
             x0,
@@ -395,6 +399,7 @@ impl<S: Real> Local<S> {
     }
 
     /// Full body-frame accelerations (J0 ẅ + κ0, J1 ẅ + κ1).
+    #[inline(always)]
     pub fn accel(&self, fr: &Frame<S>, wdd: &[S; NDOF]) -> (V3<S>, V3<S>) {
         let nn = self.nn;
         let om = fr.omega;
@@ -428,6 +433,7 @@ impl<S: Real> Local<S> {
     }
 
     /// J0ᵀb0 + J1ᵀb1 for body vectors b0, b1.
+    #[inline(always)]
     pub fn project(&self, fr: &Frame<S>, b0: &V3<S>, b1: &V3<S>) -> [S; NDOF] {
         let nn = self.nn;
         let c = self.p0.cross(b0) + self.p1.cross(b1);

@@ -190,6 +190,7 @@ impl Model {
     /// [`Model::forces_reference`] is the term-by-term form it is tested
     /// against.
     #[allow(clippy::type_complexity)]
+    #[inline(always)]
     pub fn dynamics<S: Real>(
         &self,
         w: &[S; NDOF],
