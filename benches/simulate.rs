@@ -8,7 +8,7 @@
 //!
 //! `cargo bench --bench simulate` (filters: `solvers`, `floquet`, `strips`,
 //! `steps_per_cycle`). Kept short (10 samples), since one evaluation takes
-//! a few hundred milliseconds.
+//! about 0.1 s (Anderson mixing about 0.4 s).
 
 use std::time::Duration;
 

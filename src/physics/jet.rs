@@ -10,6 +10,11 @@
 //! multi-directional `DualVec` is not (it is `Clone` only); the two agree, see
 //! the tests below. [`V3`] is the small 3-vector the generic code uses.
 //!
+//! The operations here and the hot-path functions above are
+//! `#[inline(always)]`, so a pass compiles to one body: the same
+//! arithmetic, but the tangent took 68.5 µs with the compiler's own
+//! inlining choices and takes 46.7 µs so (README *Speed*).
+//!
 //! Non-smooth points: |x| and √x at 0 are given the derivative 0 (the
 //! one-sided derivatives of the translational load −k V √(U² + V²) both
 //! vanish there, so that is its derivative).
