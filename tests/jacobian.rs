@@ -1,5 +1,5 @@
 //! The exact step Jacobians (docs/numerics.md): `Model::tangent` (dual
-//! numbers through the residual) against central differences of the
+//! numbers through the residual, the aerodynamics strip by strip) against central differences of the
 //! residual and against the independent `Model::acceleration_jacobian`, and
 //! the hand-written strain-energy gradient against the dual-number one, at
 //! random states (MODEL.md §3, §5).
@@ -75,13 +75,22 @@ fn tangent_matches_central_differences_of_the_residual() {
         let s_fast = m.step_matrix((&w, &wd, &wdd), (c_q, c_v));
         let s_ref = t.f_wdd + t.f_wd * c_v + t.f_w * c_q;
         assert!((s_fast - s_ref).amax() <= 1e-12 * s_ref.amax());
+        // The fast form (aerodynamics through the strips' nine local
+        // variables and the chain rule) column by column against the
+        // reference, the common stiffness ∂²V/∂w² taken out of ∂f/∂w (its
+        // entries are ~10⁹ times the aerodynamic ones).
         let fast = m.tangent(&w, &wd, &wdd);
+        let k = m.stiffness(&w);
         for (a, b) in [
-            (fast.f_w, t.f_w),
+            (fast.f_w - k, t.f_w - k),
             (fast.f_wd, t.f_wd),
             (fast.f_wdd, t.f_wdd),
         ] {
-            assert!((a - b).amax() <= 1e-12 * b.amax(), "{:e}", (a - b).amax());
+            for j in 0..NDOF {
+                let scale = b.column(j).amax();
+                let err = (a.column(j) - b.column(j)).amax();
+                assert!(err <= 1e-12 * scale, "column {j}: {err:e} of {scale:e}");
+            }
         }
     }
 }

@@ -103,24 +103,58 @@ struct Pose<S> {
     m: V3<S>,
 }
 
+/// A station's shape state: stretch s = 1 + u/R, twist η and bending ζ
+/// (the mode sums at x0, MODEL.md §2) and their rates; with the frame, all
+/// the strip kinematics depends on ([`normal_at`]).
+#[derive(Clone, Copy, Debug)]
+pub struct ShapeState<S> {
+    pub s: S,
+    pub sd: S,
+    pub eta: S,
+    pub etad: S,
+    pub zeta: S,
+    pub zetad: S,
+}
+
+impl<S: Real> ShapeState<S> {
+    /// The shape state of station `st` at (w, ẇ).
+    #[inline(always)]
+    pub fn of(g: &Geom, st: &Station, w: &[S; NDOF], wd: &[S; NDOF]) -> ShapeState<S> {
+        let nn = st.shape.n;
+        let at = |v: &[S; NDOF], i: usize| v[i] * nn[0] + v[i + 1] * nn[1];
+        ShapeState {
+            s: w[dof::U] / g.span + 1.0,
+            sd: wd[dof::U] / g.span,
+            eta: at(w, dof::ETA1),
+            etad: at(wd, dof::ETA1),
+            zeta: at(w, dof::ZETA1),
+            zetad: at(wd, dof::ZETA1),
+        }
+    }
+}
+
 impl<S: Real> Pose<S> {
     #[inline(always)]
     fn new(g: &Geom, st: &Station, w: &[S; NDOF], wd: &[S; NDOF]) -> Pose<S> {
+        Pose::at(g, st, &ShapeState::of(g, st, w, wd))
+    }
+
+    #[inline(always)]
+    fn at(g: &Geom, st: &Station, sh: &ShapeState<S>) -> Pose<S> {
         let nn = st.shape.n;
         let x0 = st.x0;
-        let at = |v: &[S; NDOF], i: usize| v[i] * nn[0] + v[i + 1] * nn[1];
-        let s = w[dof::U] / g.span + 1.0;
-        let (se, ce) = at(w, dof::ETA1).sin_cos();
-        let (sz, cz) = at(w, dof::ZETA1).sin_cos();
+        let s = sh.s;
+        let (se, ce) = sh.eta.sin_cos();
+        let (sz, cz) = sh.zeta.sin_cos();
         let zero = S::from(0.0);
         let sx = s * x0;
         Pose {
             x0,
             nn,
             s,
-            sd: wd[dof::U] / g.span,
-            etad: at(wd, dof::ETA1),
-            zetad: at(wd, dof::ZETA1),
+            sd: sh.sd,
+            etad: sh.etad,
+            zetad: sh.zetad,
             se,
             ce,
             sz,
@@ -316,6 +350,12 @@ pub fn normal<S: Real>(
     wd: &[S; NDOF],
     fr: &Frame<S>,
 ) -> NormalKin<S> {
+    normal_at(g, st, &ShapeState::of(g, st, w, wd), fr)
+}
+
+/// [`normal`] from the station's shape state.
+#[inline(always)]
+pub fn normal_at<S: Real>(g: &Geom, st: &Station, sh: &ShapeState<S>, fr: &Frame<S>) -> NormalKin<S> {
     let Pose {
         x0,
         s,
@@ -330,7 +370,7 @@ pub fn normal<S: Real>(
         n,
         m,
         ..
-    } = Pose::new(g, st, w, wd);
+    } = Pose::at(g, st, sh);
     let r0 = g.root_offset;
     let sx = s * x0;
     let c0 = p0.cross(&n);
@@ -356,6 +396,12 @@ pub fn normal<S: Real>(
 impl<S: Real> Local<S> {
     #[inline(always)]
     pub fn new(g: &Geom, st: &Station, w: &[S; NDOF], wd: &[S; NDOF]) -> Local<S> {
+        Local::at(g, st, &ShapeState::of(g, st, w, wd))
+    }
+
+    /// [`Local::new`] from the station's shape state.
+    #[inline(always)]
+    pub fn at(g: &Geom, st: &Station, sh: &ShapeState<S>) -> Local<S> {
         let Pose {
             x0,
             nn,
@@ -371,7 +417,7 @@ impl<S: Real> Local<S> {
             p1,
             n,
             m,
-        } = Pose::new(g, st, w, wd);
+        } = Pose::at(g, st, sh);
         let sx = s * x0;
         let p0_z = V3::new(-(sx * sz), S::from(0.0), sx * cz);
         let p0_s = m.scale(x0);

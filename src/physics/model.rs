@@ -16,7 +16,9 @@ use super::aero::{term, Aero, StripMotion};
 use super::drive::Drive;
 use super::geometry::{gauss, strips, Station};
 use super::jet::{Jet, Real};
-use super::kinematics::{arr, kin, normal, Frame, Geom, Kin, Local};
+use super::kinematics::{
+    arr, kin, normal, normal_at, Frame, Geom, Kin, Local, NormalKin, ShapeState,
+};
 use super::structure::{MassMoments, Plate};
 use super::{dof, DofMat, DofVec, NDOF};
 use crate::params::{ParamError, Params, ThoraxModel};
@@ -197,80 +199,196 @@ impl Model {
         wd: &[S; NDOF],
         wdd: &[S; NDOF],
     ) -> ([S; NDOF], [S; NDOF], [S; 4]) {
-        let zero = S::from(0.0);
         let fr = Frame::new(w, wd);
-        let [m0, m1, m2] = self.mass.0;
-        let mut inertial = [zero; NDOF];
-        for st in &self.gauss {
-            let loc = Local::new(&self.geom, st, w, wd);
-            let (a0, a1) = loc.accel(&fr, wdd);
-            let b0 = (a0.scale(m0) + a1.scale(m1)).scale(st.weight);
-            let b1 = (a0.scale(m1) + a1.scale(m2)).scale(st.weight);
-            for (q, p) in inertial.iter_mut().zip(loc.project(&fr, &b0, &b1)) {
-                *q += p;
-            }
-        }
-        let mut aero = [zero; NDOF];
-        let mut lift = [zero; 4];
-        if self.aero.rho > 0.0 {
-            // Q_aero accumulated by its nonzero rows (see `NormalKin`):
-            // φ_w, α, η (×N1, N2), ζ (×N1, N2); Q_u ≡ 0.
-            let (mut q_phi, mut q_alpha) = (zero, zero);
-            let (mut q_eta, mut q_zeta) = ([zero; 2], [zero; 2]);
-            for st in &self.strips {
-                let nk = normal(&self.geom, st, w, wd, &fr);
-                let nn = st.shape.n;
-                let etadd = wdd[dof::ETA1] * nn[0] + wdd[dof::ETA2] * nn[1];
-                let zetadd = wdd[dof::ZETA1] * nn[0] + wdd[dof::ZETA2] * nn[1];
-                let [j0a, j0b, j0z] = nk.j0n;
-                let [j1a, j1b] = nk.j1n;
-                let m = StripMotion {
-                    v: nk.v,
-                    u: nk.u,
-                    omega: nk.omega,
-                    a: nk.k0n + j0a * wdd[dof::PHI_W] + j0b * wdd[dof::ALPHA] + j0z * zetadd,
-                    omega_dot: -(nk.k1n + j1a * wdd[dof::PHI_W] + j1b * wdd[dof::ALPHA] + etadd),
-                };
-                let load = self.aero.strip_load(&m);
-                let up = nk.up * st.weight;
-                for (l, p) in lift.iter_mut().zip(load.parts) {
-                    *l += p * up;
-                }
-                let (f, mo) = (load.force * st.weight, load.moment * st.weight);
-                q_phi += f * j0a - mo * j1a;
-                q_alpha += f * j0b - mo * j1b;
-                for k in 0..2 {
-                    q_eta[k] -= mo * nn[k];
-                    q_zeta[k] += f * j0z * nn[k];
-                }
-            }
-            aero = [
-                q_phi, q_alpha, q_eta[0], q_eta[1], zero, q_zeta[0], q_zeta[1],
-            ];
-        }
+        let inertial = self.inertial(&fr, w, wd, wdd);
+        let (aero, lift) = self.aerodynamic(&fr, w, wd, wdd);
         (inertial, aero, lift)
     }
 
+    /// ∬ρh Jᵀr̈ dA by Gauss quadrature ([`Model::dynamics`]'s first part).
+    #[inline(always)]
+    fn inertial<S: Real>(
+        &self,
+        fr: &Frame<S>,
+        w: &[S; NDOF],
+        wd: &[S; NDOF],
+        wdd: &[S; NDOF],
+    ) -> [S; NDOF] {
+        let [m0, m1, m2] = self.mass.0;
+        let mut inertial = [S::from(0.0); NDOF];
+        for st in &self.gauss {
+            let loc = Local::new(&self.geom, st, w, wd);
+            let (a0, a1) = loc.accel(fr, wdd);
+            let b0 = (a0.scale(m0) + a1.scale(m1)).scale(st.weight);
+            let b1 = (a0.scale(m1) + a1.scale(m2)).scale(st.weight);
+            for (q, p) in inertial.iter_mut().zip(loc.project(fr, &b0, &b1)) {
+                *q += p;
+            }
+        }
+        inertial
+    }
+
+    /// Q_aero and the lift parts, strip by strip ([`Model::strip_share`]),
+    /// accumulated by the nonzero rows of Q_aero (see `NormalKin`): φ_w, α,
+    /// η (×N1, N2), ζ (×N1, N2); Q_u ≡ 0.
+    #[allow(clippy::type_complexity)]
+    #[inline(always)]
+    fn aerodynamic<S: Real>(
+        &self,
+        fr: &Frame<S>,
+        w: &[S; NDOF],
+        wd: &[S; NDOF],
+        wdd: &[S; NDOF],
+    ) -> ([S; NDOF], [S; 4]) {
+        let zero = S::from(0.0);
+        let mut lift = [zero; 4];
+        if self.aero.rho <= 0.0 {
+            return ([zero; NDOF], lift);
+        }
+        let (mut q_phi, mut q_alpha) = (zero, zero);
+        let (mut q_eta, mut q_zeta) = ([zero; 2], [zero; 2]);
+        for st in &self.strips {
+            let share = self.strip_share(st, fr, &ShapeState::of(&self.geom, st, w, wd), wdd);
+            for (l, p) in lift.iter_mut().zip(share.lift) {
+                *l += p;
+            }
+            q_phi += share.phi;
+            q_alpha += share.alpha;
+            let nn = st.shape.n;
+            for k in 0..2 {
+                q_eta[k] -= share.moment * nn[k];
+                q_zeta[k] += share.zeta * nn[k];
+            }
+        }
+        let aero = [
+            q_phi, q_alpha, q_eta[0], q_eta[1], zero, q_zeta[0], q_zeta[1],
+        ];
+        (aero, lift)
+    }
+
+    /// One strip's share of Q_aero (strip width applied): F = Σ F_t and the
+    /// moment about the LE Σ F_t ξ_t ([`Aero::strip_load`]) projected,
+    /// Δx (F J0ᵀe_n − Σ F_t ξ_t J1ᵀe_n). Its state enters only through the
+    /// frame, the station's [`ShapeState`] and ẅ.
+    #[inline(always)]
+    fn strip_share<S: Real>(
+        &self,
+        st: &Station,
+        fr: &Frame<S>,
+        sh: &ShapeState<S>,
+        wdd: &[S; NDOF],
+    ) -> StripShare<S> {
+        let nk = normal_at(&self.geom, st, sh, fr);
+        let nn = st.shape.n;
+        let etadd = wdd[dof::ETA1] * nn[0] + wdd[dof::ETA2] * nn[1];
+        let zetadd = wdd[dof::ZETA1] * nn[0] + wdd[dof::ZETA2] * nn[1];
+        let [j0a, j0b, j0z] = nk.j0n;
+        let [j1a, j1b] = nk.j1n;
+        let m = StripMotion {
+            v: nk.v,
+            u: nk.u,
+            omega: nk.omega,
+            a: nk.k0n + j0a * wdd[dof::PHI_W] + j0b * wdd[dof::ALPHA] + j0z * zetadd,
+            omega_dot: -(nk.k1n + j1a * wdd[dof::PHI_W] + j1b * wdd[dof::ALPHA] + etadd),
+        };
+        let load = self.aero.strip_load(&m);
+        let up = nk.up * st.weight;
+        let (f, mo) = (load.force * st.weight, load.moment * st.weight);
+        StripShare {
+            phi: f * j0a - mo * j1a,
+            alpha: f * j0b - mo * j1b,
+            moment: mo,
+            zeta: f * j0z,
+            lift: load.parts.map(|p| p * up),
+        }
+    }
+
+    /// ∂Q_aero/∂w and ∂Q_aero/∂ẇ. A strip's
+    /// share depends on (w, ẇ) only through nine local variables,
+    /// ℓ = (α, φ̇_w, α̇, u, u̇, η, η̇, ζ, ζ̇) (the frame and the strip's
+    /// [`ShapeState`], η = N1 η1 + N2 η2 and so on), so each share
+    /// ([`Model::strip_share`]) is differentiated by a [`Jet`] in those nine
+    /// directions and mapped to the fourteen of (w, ẇ) by the chain rule
+    /// ([`chain`]).
+    fn aerodynamic_tangent(&self, w: &DofVec, wd: &DofVec, wdd: &DofVec) -> (DofMat, DofMat) {
+        let (mut q_w, mut q_wd) = (DofMat::zeros(), DofMat::zeros());
+        if self.aero.rho <= 0.0 {
+            return (q_w, q_wd);
+        }
+        let constant = |v: &DofVec| -> [Loc; NDOF] { std::array::from_fn(|i| Loc::from(v[i])) };
+        let (mut wl, mut wdl, wddl) = (constant(w), constant(wd), constant(wdd));
+        wl[dof::ALPHA] = Loc::seed(w[dof::ALPHA], 0);
+        wdl[dof::PHI_W] = Loc::seed(wd[dof::PHI_W], 1);
+        wdl[dof::ALPHA] = Loc::seed(wd[dof::ALPHA], 2);
+        let fr = Frame::new(&wl, &wdl);
+        let (wa, wda) = (arr(w), arr(wd));
+        for st in &self.strips {
+            let v = ShapeState::of(&self.geom, st, &wa, &wda);
+            let sh = ShapeState {
+                s: Loc::seed(w[dof::U], 3) / self.geom.span + 1.0,
+                sd: Loc::seed(wd[dof::U], 4) / self.geom.span,
+                eta: Loc::seed(v.eta, 5),
+                etad: Loc::seed(v.etad, 6),
+                zeta: Loc::seed(v.zeta, 7),
+                zetad: Loc::seed(v.zetad, 8),
+            };
+            let share = self.strip_share(st, &fr, &sh, &wddl);
+            let nn = &st.shape.n;
+            let mut add = |row: usize, d: &[f64; LOCAL], c: f64| {
+                let (gw, gwd) = chain(d, nn);
+                for j in 0..NDOF {
+                    q_w[(row, j)] += c * gw[j];
+                    q_wd[(row, j)] += c * gwd[j];
+                }
+            };
+            add(dof::PHI_W, &share.phi.d, 1.0);
+            add(dof::ALPHA, &share.alpha.d, 1.0);
+            for (k, n) in nn.iter().enumerate() {
+                add(dof::ETA1 + k, &share.moment.d, -n);
+                add(dof::ZETA1 + k, &share.zeta.d, *n);
+            }
+        }
+        (q_w, q_wd)
+    }
+
+    /// Add a strip's added mass ∂(−Q_aero)/∂ẅ to `out` (§4's two
+    /// added-mass terms; not symmetric), from its projections J0ᵀe_n,
+    /// J1ᵀe_n: Δx [m_t (J0ᵀe_n − ½c J1ᵀe_n)(J0ᵀe_n)ᵀ − m_r (J0ᵀe_n −
+    /// 9c/16 J1ᵀe_n)(J1ᵀe_n)ᵀ], by the nonzero columns of each.
+    fn add_added_mass(&self, st: &Station, nk: &NormalKin, out: &mut DofMat) {
+        let (j0n, j1n) = nk.projections(&st.shape.n);
+        let (rho, c) = (self.aero.rho, self.aero.chord);
+        let mt = 0.25 * std::f64::consts::PI * rho * c * c * st.weight;
+        let mr = 0.125 * std::f64::consts::PI * rho * c.powi(3) * st.weight;
+        let (x, y) = (j0n - j1n * (0.5 * c), j0n - j1n * (9.0 / 16.0 * c));
+        for j in [dof::PHI_W, dof::ALPHA, dof::ZETA1, dof::ZETA2] {
+            out.column_mut(j).axpy(j0n[j] * mt, &x, 1.0);
+        }
+        for j in [dof::PHI_W, dof::ALPHA, dof::ETA1, dof::ETA2] {
+            out.column_mut(j).axpy(-j1n[j] * mr, &y, 1.0);
+        }
+    }
+
     /// The exact partial derivatives of the residual f(w, ẇ, ẅ) at one
-    /// instant: ∂f/∂w and ∂f/∂ẇ of inertia and aerodynamics by dual numbers
-    /// ([`Jet`] with 14 directions through [`Model::dynamics`]), ∂f/∂ẅ by
+    /// instant: ∂f/∂w and ∂f/∂ẇ by dual numbers through the code of
+    /// [`Model::dynamics`], of inertia with 14 directions ([`Jet`]) and of
+    /// the aerodynamics strip by strip with 9 ([`Model::aerodynamic_tangent`]),
+    /// ∂f/∂ẅ by
     /// [`Model::acceleration_jacobian`] (f is affine in ẅ), and the elastic
     /// part ∂²V/∂w² by [`Model::stiffness`]. [`Model::tangent_reference`]
     /// differentiates all three in one 21-direction pass; tests hold the two
     /// together.
     pub fn tangent(&self, w: &DofVec, wd: &DofVec, wdd: &DofVec) -> Tangent {
         type J = Jet<{ 2 * NDOF }>;
-        let (inertial, aero, _) = self.dynamics::<J>(
-            &seed(w, 0),
-            &seed(wd, 1),
-            &std::array::from_fn(|i| J::from(wdd[i])),
-        );
-        let part = |k: usize| {
-            DofMat::from_fn(|i, j| inertial[i].d[k * NDOF + j] - aero[i].d[k * NDOF + j])
-        };
+        let (ws, wds) = (seed(w, 0), seed(wd, 1));
+        let fr = Frame::new(&ws, &wds);
+        let wddc = std::array::from_fn(|i| J::from(wdd[i]));
+        let inertial = self.inertial::<J>(&fr, &ws, &wds, &wddc);
+        let (q_w, q_wd) = self.aerodynamic_tangent(w, wd, wdd);
+        let part = |k: usize| DofMat::from_fn(|i, j| inertial[i].d[k * NDOF + j]);
         Tangent {
-            f_w: part(0) + self.stiffness(w),
-            f_wd: part(1),
+            f_w: part(0) - q_w + self.stiffness(w),
+            f_wd: part(1) - q_wd,
             f_wdd: self.acceleration_jacobian(w, wd),
         }
     }
@@ -376,15 +494,8 @@ impl Model {
         let mut s = self.mass_matrix(w);
         if self.aero.rho > 0.0 {
             let fr = Frame::new(&arr(w), &arr(wd));
-            let (rho, c) = (self.aero.rho, self.aero.chord);
-            let mt = 0.25 * std::f64::consts::PI * rho * c * c;
-            let mr = 0.125 * std::f64::consts::PI * rho * c.powi(3);
             for st in &self.strips {
-                let k = self.kin_at(st, w, wd, &fr);
-                let (j0n, j1n) = k.project(&k.n);
-                s += ((j0n - j1n * (0.5 * c)) * j0n.transpose() * mt
-                    - (j0n - j1n * (9.0 / 16.0 * c)) * j1n.transpose() * mr)
-                    * st.weight;
+                self.add_added_mass(st, &normal(&self.geom, st, &arr(w), &arr(wd), &fr), &mut s);
             }
         }
         s
@@ -446,6 +557,40 @@ impl Model {
 /// Jets of the seven entries of `v`, seeded in directions k·NDOF + i.
 fn seed<const N: usize>(v: &DofVec, k: usize) -> [Jet<N>; NDOF] {
     std::array::from_fn(|i| Jet::seed(v[i], k * NDOF + i))
+}
+
+/// The local variables of a strip's share ([`Model::aerodynamic_tangent`]).
+const LOCAL: usize = 9;
+type Loc = Jet<LOCAL>;
+
+/// ∂/∂w and ∂/∂ẇ of a strip's share from its derivatives d in the local
+/// variables ℓ of [`Model::aerodynamic_tangent`] (N = `nn`, the shape values).
+fn chain(d: &[f64; LOCAL], nn: &[f64; 2]) -> ([f64; NDOF], [f64; NDOF]) {
+    let (mut gw, mut gwd) = ([0.0; NDOF], [0.0; NDOF]);
+    gw[dof::ALPHA] = d[0];
+    gwd[dof::PHI_W] = d[1];
+    gwd[dof::ALPHA] = d[2];
+    gw[dof::U] = d[3];
+    gwd[dof::U] = d[4];
+    for k in 0..2 {
+        gw[dof::ETA1 + k] = d[5] * nn[k];
+        gwd[dof::ETA1 + k] = d[6] * nn[k];
+        gw[dof::ZETA1 + k] = d[7] * nn[k];
+        gwd[dof::ZETA1 + k] = d[8] * nn[k];
+    }
+    (gw, gwd)
+}
+
+/// One strip's share of Q_aero ([`Model::strip_share`]): its φ_w and α
+/// rows, the moment and ζ force the η and ζ rows take times the shape
+/// values (Q_ηk −= moment N_k, Q_ζk += zeta N_k), and its lift parts.
+#[derive(Clone, Copy, Debug)]
+struct StripShare<S> {
+    phi: S,
+    alpha: S,
+    moment: S,
+    zeta: S,
+    lift: [S; 4],
 }
 
 /// Which lift part each aerodynamic term adds to.
