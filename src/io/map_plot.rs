@@ -238,6 +238,14 @@ fn caption(q: &Quantity, iso_level: Option<f64>, failed: usize) -> String {
     c
 }
 
+/// The title's font size in px: 22, or smaller where the title would be
+/// wider than `width` px (this font takes about 0.4 em per character;
+/// 0.45 leaves a margin).
+fn caption_size(title: &str, width: u32) -> f64 {
+    let chars = title.chars().count().max(1) as f64;
+    (f64::from(width) / (0.45 * chars)).min(22.0)
+}
+
 /// One heat map of `values` (index = ix + nx·iy).
 fn draw_map(
     path: &Path,
@@ -260,8 +268,9 @@ fn draw_map(
     let root = BitMapBackend::new(path, MAP_SIZE).into_drawing_area();
     root.fill(&WHITE)?;
     let (main, bar) = root.split_horizontally(MAP_SIZE.0 - 150);
+    let title = caption(q, iso.filter(|_| !segments.is_empty()).map(|i| i.0), failed);
     let mut chart = ChartBuilder::on(&main)
-        .caption(caption(q, iso.filter(|_| !segments.is_empty()).map(|i| i.0), failed), (FAMILY, 22))
+        .caption(&title, (FAMILY, caption_size(&title, MAP_SIZE.0 - 150)))
         .margin(14)
         .x_label_area_size(54)
         .y_label_area_size(86)
@@ -449,8 +458,9 @@ fn draw_line(
 
     let root = BitMapBackend::new(path, LINE_SIZE).into_drawing_area();
     root.fill(&WHITE)?;
+    let title = caption(q, None, failed);
     let mut chart = ChartBuilder::on(&root)
-        .caption(caption(q, None, failed), (FAMILY, 22))
+        .caption(&title, (FAMILY, caption_size(&title, LINE_SIZE.0)))
         .margin(16)
         .x_label_area_size(54)
         .y_label_area_size(90)
