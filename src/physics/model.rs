@@ -303,13 +303,12 @@ impl Model {
         }
     }
 
-    /// ∂Q_aero/∂w and ∂Q_aero/∂ẇ. A strip's
-    /// share depends on (w, ẇ) only through nine local variables,
-    /// ℓ = (α, φ̇_w, α̇, u, u̇, η, η̇, ζ, ζ̇) (the frame and the strip's
-    /// [`ShapeState`], η = N1 η1 + N2 η2 and so on), so each share
-    /// ([`Model::strip_share`]) is differentiated by a [`Jet`] in those nine
-    /// directions and mapped to the fourteen of (w, ẇ) by the chain rule
-    /// ([`chain`]).
+    /// ∂Q_aero/∂w and ∂Q_aero/∂ẇ. A strip's share depends on (w, ẇ) only
+    /// through nine local variables, ℓ = (α, φ̇_w, α̇, u, u̇, η, η̇, ζ, ζ̇)
+    /// (the frame and the strip's [`ShapeState`], η = N1 η1 + N2 η2 and so
+    /// on), so each share ([`Model::strip_share`]) is differentiated by a
+    /// [`Jet`] in those nine directions and mapped to the fourteen of
+    /// (w, ẇ) by the chain rule ([`chain`]).
     fn aerodynamic_tangent(&self, w: &DofVec, wd: &DofVec, wdd: &DofVec) -> (DofMat, DofMat) {
         let (mut q_w, mut q_wd) = (DofMat::zeros(), DofMat::zeros());
         if self.aero.rho <= 0.0 {
@@ -373,8 +372,7 @@ impl Model {
     /// instant: ∂f/∂w and ∂f/∂ẇ by dual numbers through the code of
     /// [`Model::dynamics`], of inertia with 14 directions ([`Jet`]) and of
     /// the aerodynamics strip by strip with 9 ([`Model::aerodynamic_tangent`]),
-    /// ∂f/∂ẅ by
-    /// [`Model::acceleration_jacobian`] (f is affine in ẅ), and the elastic
+    /// ∂f/∂ẅ by [`Model::acceleration_jacobian`] (f is affine in ẅ), and the elastic
     /// part ∂²V/∂w² by [`Model::stiffness`]. [`Model::tangent_reference`]
     /// differentiates all three in one 21-direction pass; tests hold the two
     /// together.
