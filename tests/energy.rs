@@ -5,7 +5,7 @@
 //! of the slowest mode at 800 steps per period (the stiff twist mode then has
 //! ω Δt ≈ 0.5).
 
-use flapopt::integrate::newmark::{Newmark, State};
+use flapopt::integrate::newmark::{Carry, Newmark, State};
 use flapopt::physics::model::Model;
 use flapopt::physics::{dof, DofVec};
 use flapopt::simulate::Stats;
@@ -44,7 +44,7 @@ fn free_vibration_conserves_energy() {
             0.0,
             (&w, &DofVec::zeros()),
             &DofVec::zeros(),
-            &mut None,
+            &mut Carry::default(),
             false,
             &mut stats,
         )
@@ -55,7 +55,7 @@ fn free_vibration_conserves_energy() {
         t + v
     };
     let e0 = energy(&s);
-    let mut jac = None;
+    let mut jac = Carry::default();
     let mut worst: f64 = 0.0;
     let mut alpha_max: f64 = 0.0;
     for _ in 0..20 * steps_per_period {

@@ -16,7 +16,7 @@
 //! cycle map (up to the Newton tolerance of each step); the rigid thorax's
 //! prescribed φ_w has zero tangent.
 
-use super::newmark::{Jacobian, Newmark, State, Step, StepError};
+use super::newmark::{Carry, Jacobian, Newmark, State, Step, StepError};
 use super::record::{Stats, TimeSeries};
 use super::dynamics::Dynamics;
 use crate::physics::model::Model;
@@ -250,7 +250,10 @@ pub fn march(
         &[]
     };
     let guess = |k: usize, p: (&DofVec, &DofVec), c| reference.map(|r| r.guess(k, opts.local, p, c));
-    let mut j0 = given.first().cloned();
+    let mut j0 = Carry {
+        jac: given.first().cloned(),
+        eta: None,
+    };
     let first = nm
         .initial(
             model,
@@ -268,14 +271,14 @@ pub fn march(
     if let Some(tg) = tan.as_mut() {
         let (w, wd) = (tg.w, tg.wd);
         local.push(
-            tg.advance(model, &first, &j0, (w, wd), (0.0, 0.0))
+            tg.advance(model, &first, &j0.jac, (w, wd), (0.0, 0.0))
                 .ok_or(singular(0))?,
         );
-        matrices.extend(j0);
+        matrices.extend(j0.jac);
     }
     let mut s = first.state;
     let mut states = Vec::with_capacity(steps);
-    let mut jac = None;
+    let mut carry = Carry::default();
     let mut prev = None;
     for k in 1..=steps {
         let plain = Newmark::extrapolate(&s, prev.as_ref());
@@ -287,28 +290,32 @@ pub fn march(
             }
             None => plain,
         };
-        if let Some(m) = given.get(k) {
-            jac = Some(m.clone());
+        match given.get(k) {
+            Some(m) => carry.jac = Some(m.clone()),
+            // A carried matrix's contraction varies from step to step: the
+            // first iteration's η test only with the matrices of an
+            // earlier cycle at the same instants.
+            None => carry.eta = None,
         }
-        let st = match nm.step(model, &s, &g, &mut jac, sensitivity, stats) {
+        let st = match nm.step(model, &s, &g, &mut carry, sensitivity, stats) {
             Ok(st) => st,
             // Newton diverged from its start: once more from the other
             // start (the extrapolation, or ẅ of the last step) with a
             // freshly built matrix; the first failure is the one reported.
             Err(first) => {
-                jac = None;
+                carry = Carry::default();
                 let other = if g == plain { s.wdd } else { plain };
-                nm.step(model, &s, &other, &mut jac, sensitivity, stats)
+                nm.step(model, &s, &other, &mut carry, sensitivity, stats)
                     .map_err(|_| CycleError { step: k, error: first })?
             }
         };
         if let Some(tg) = tan.as_mut() {
             let explicit = nm.predict(&tg.w, &tg.wd, &tg.wdd);
             local.push(
-                tg.advance(model, &st, &jac, explicit, nm.coefficients())
+                tg.advance(model, &st, &carry.jac, explicit, nm.coefficients())
                     .ok_or(singular(k))?,
             );
-            matrices.extend(jac.clone());
+            matrices.extend(carry.jac.clone());
         }
         prev = Some(s.wdd);
         states.push(st.state);

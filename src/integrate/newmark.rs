@@ -18,6 +18,13 @@
 //! The Newton start is the caller's: a damped extrapolation of ẅ
 //! ([`PREDICTOR_SLOPE`]) or an earlier cycle's ẅ at the same instant
 //! ([`super::cycle`]).
+//!
+//! Stopping rule (Hairer & Wanner, Solving ODEs II, §IV.8, as in their
+//! RADAU5): stop when η‖δ‖ ≤ tol, with η = θ/(1 − θ) from the observed
+//! contraction θ of the matrix in use. The first iteration of a step has no
+//! θ of its own and uses the previous step's η raised to the power 0.8
+//! ([`Carry::eta`]; the power moves an old small η towards 1, so a step
+//! every few re-measures θ); without one it needs ‖δ‖ ≤ tol.
 
 use super::dynamics::Dynamics;
 use crate::physics::model::Tangent;
@@ -29,6 +36,16 @@ type Lu = nalgebra::LU<f64, nalgebra::Const<NDOF>, nalgebra::Const<NDOF>>;
 #[derive(Clone, Debug)]
 pub struct Jacobian {
     lu: Lu,
+}
+
+/// What a step's Newton iteration hands on to the next step.
+#[derive(Clone, Debug, Default)]
+pub struct Carry {
+    /// The factorised step matrix to start with (rebuilt when `None`).
+    pub jac: Option<Jacobian>,
+    /// The last observed η = θ/(1 − θ) of a reused matrix (θ the contraction
+    /// ‖δ_k‖/‖δ_{k−1}‖), for the first iteration's stopping test.
+    pub eta: Option<f64>,
 }
 
 impl Jacobian {
@@ -200,11 +217,13 @@ impl Newmark {
         (wp, vp): (&DofVec, &DofVec),
         c: (f64, f64),
         guess: &DofVec,
-        jac: &mut Option<Jacobian>,
+        carry: &mut Carry,
         sensitivity: bool,
         stats: &mut Stats,
     ) -> Result<Step, StepError> {
         let d = &model.input(t);
+        // The first iteration's η: the previous step's, raised to 0.8.
+        let first_eta = carry.eta.map(|e| e.max(f64::EPSILON).powf(0.8));
         let at = |a: &DofVec| {
             let (mut w, mut wd, mut wdd) = (wp + a * c.0, vp + a * c.1, *a);
             model.prescribe(d, &mut w, &mut wd, &mut wdd);
@@ -225,7 +244,7 @@ impl Newmark {
             let here = (&w, &wd, &wdd);
             // Whether this iteration uses the matrix of the previous one.
             let mut same = it > 1;
-            let j = match jac.take() {
+            let j = match carry.jac.take() {
                 Some(j) => j,
                 None => {
                     (fresh, same) = (true, false);
@@ -253,11 +272,16 @@ impl Newmark {
                 });
             }
             // Converged when the correction, or the error left after it,
-            // θ/(1 − θ)·‖δ‖ with θ the observed contraction of the same
-            // matrix (Hairer & Wanner, Solving ODEs II, §IV.8), is ≤ tol.
+            // η‖δ‖ with η = θ/(1 − θ) and θ the observed contraction of the
+            // same matrix (Hairer & Wanner, Solving ODEs II, §IV.8), is
+            // ≤ tol; the first iteration uses the previous step's η.
             let theta = corr / prev;
             let left = if same && theta < 1.0 {
-                theta / (1.0 - theta) * corr
+                let eta = theta / (1.0 - theta);
+                carry.eta = Some(eta);
+                eta * corr
+            } else if it == 1 && !fresh {
+                first_eta.map_or(corr, |e| e.min(1.0) * corr)
             } else {
                 corr
             };
@@ -268,10 +292,10 @@ impl Newmark {
                 let (w, wd, wdd) = at(&(a + delta));
                 let tangent = if sensitivity {
                     let (j, t) = self.jacobian(model, (&w, &wd, &wdd), c, true, stats);
-                    *jac = Some(j);
+                    carry.jac = Some(j);
                     t
                 } else {
-                    *jac = Some(j);
+                    carry.jac = Some(j);
                     None
                 };
                 return Ok(Step {
@@ -289,7 +313,7 @@ impl Newmark {
             a += delta;
             // Slow contraction: rebuild the matrix at the next iterate.
             if corr <= REFRESH_RATIO * prev {
-                *jac = Some(j);
+                carry.jac = Some(j);
             }
             prev = corr;
         }
@@ -297,7 +321,7 @@ impl Newmark {
     }
 
     /// The consistent acceleration at a given (t, w, ẇ): f is affine in ẅ.
-    /// `jac` receives ∂f/∂ẅ there (the initial step's matrix).
+    /// `carry` receives ∂f/∂ẅ there (the initial step's matrix).
     #[allow(clippy::too_many_arguments)]
     pub fn initial(
         &self,
@@ -305,7 +329,7 @@ impl Newmark {
         t: f64,
         (w, wd): (&DofVec, &DofVec),
         guess: &DofVec,
-        jac: &mut Option<Jacobian>,
+        carry: &mut Carry,
         sensitivity: bool,
         stats: &mut Stats,
     ) -> Result<Step, StepError> {
@@ -315,7 +339,7 @@ impl Newmark {
             (w, wd),
             (0.0, 0.0),
             guess,
-            jac,
+            carry,
             sensitivity,
             stats,
         )
@@ -355,15 +379,15 @@ impl Newmark {
     }
 
     /// One step from `s`, Newton starting from `guess` (e.g.
-    /// [`Newmark::extrapolate`]); the reused step matrix is `jac`. With
-    /// `sensitivity` the step's [`Tangent`] at the new state is returned and
-    /// `jac` holds S there.
+    /// [`Newmark::extrapolate`]); the reused step matrix is `carry.jac`.
+    /// With `sensitivity` the step's [`Tangent`] at the new state is
+    /// returned and `carry.jac` holds S there.
     pub fn step(
         &self,
         model: &impl Dynamics,
         s: &State,
         guess: &DofVec,
-        jac: &mut Option<Jacobian>,
+        carry: &mut Carry,
         sensitivity: bool,
         stats: &mut Stats,
     ) -> Result<Step, StepError> {
@@ -374,7 +398,7 @@ impl Newmark {
             (&wp, &vp),
             self.coefficients(),
             guess,
-            jac,
+            carry,
             sensitivity,
             stats,
         )?;

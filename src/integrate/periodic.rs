@@ -22,14 +22,17 @@
 //!   prediction ([`PREDICTOR_GAMMAS`]): the two fail at different designs
 //!   near the resonances. The Newton
 //!   step is limited to a trust radius that halves when a step fails to
-//!   reduce ‖G‖∞ and doubles after a good one; M is reused over cycles
-//!   (chord iterations) while ‖G‖ contracts by [`CHORD_RATIO`] per cycle,
-//!   and rebuilt otherwise. Each shooting cycle starts its steps' Newton
+//!   reduce ‖G‖∞ and doubles after a good one; between monodromy cycles
+//!   the Newton matrix B ≈ M − I is updated by Broyden's rank-one secant
+//!   formula after every accepted cycle (chord–Broyden iterations, a
+//!   tenth of a monodromy cycle each) while ‖G‖ contracts by at least
+//!   [`CHORD_RATIO`] per cycle, and M is rebuilt otherwise. Each shooting cycle starts its steps' Newton
 //!   iterations from the previous cycle corrected by the step
 //!   sensitivities of the last monodromy cycle
 //!   ([`super::cycle::Options::reference`]), and a
 //!   cycle that only steers the search is solved to a tolerance
-//!   proportional to the mismatch (`INEXACT_FACTOR`); the cycle expected
+//!   proportional to the mismatch (`INEXACT_FACTOR`), a predictor cycle
+//!   to [`PREDICTOR_TOL`]; the cycle expected
 //!   to converge is solved to full accuracy and run with its monodromy
 //!   unless the last one was built within [`FLOQUET_OFFSET`] of it, so the
 //!   reported stability is that of the converged orbit to that distance.
@@ -86,8 +89,18 @@ pub fn predictor_steps(steps: usize) -> usize {
     (steps / PREDICTOR_COARSENING).max(PREDICTOR_MIN_STEPS.min(steps))
 }
 
-/// Keep the monodromy (chord iteration) while ‖G‖ shrinks by this per cycle.
-pub const CHORD_RATIO: f64 = 0.1;
+/// Keep the Broyden-updated Newton matrix while ‖G‖ shrinks by at least
+/// this per cycle; rebuild the monodromy otherwise. A chord cycle costs a
+/// tenth of a monodromy cycle and each secant update improves the next
+/// step, so a slow contraction still pays (on the benchmark 0.9 took 71 ms
+/// against 93 ms for 0.1 without updates, docs/numerics.md).
+pub const CHORD_RATIO: f64 = 0.9;
+/// The contraction expected of the first Newton step after a monodromy is
+/// built (its steering tolerance and whether it is run as the last cycle).
+const NEWTON_CONTRACTION: f64 = 0.1;
+/// Step tolerance of the predictor cycles, relative to the acceleration
+/// scale (their end only predicts X; Newton corrects it).
+pub const PREDICTOR_TOL: f64 = 0.1;
 /// Newmark's γ in the predictor cycles (β = (γ + ½)²/4): numerical
 /// dissipation of the stiff modes' start-up ringing; see [`Newmark::dissipative`].
 pub const PREDICTOR_GAMMA: f64 = 0.6;
@@ -104,6 +117,14 @@ pub const SINGULAR_CUTOFF: f64 = 1e-12;
 /// began this close (scaled ∞-norm) to the periodic state (the multipliers
 /// move by O(distance)); farther, the orbit's own cycle is run with it.
 pub const FLOQUET_OFFSET: f64 = 1e-4;
+/// The secant updates are made only from states with a mismatch below
+/// this (scaled ∞-norm), where the cycle map is nearly linear over a step;
+/// farther out (e.g. the beetle's O(1) mismatches) a secant through a long
+/// nonlinear step spoils B, and the chord keeps the last monodromy.
+const SECANT_BELOW: f64 = 1e-2;
+/// A search that converges on a cycle with its monodromy above this share
+/// of the tolerance takes one more Newton step with that monodromy.
+const POLISH: f64 = 1e-2;
 /// Step tolerance of a steering cycle per unit of the current mismatch.
 const INEXACT_FACTOR: f64 = 1e-3;
 /// The loosest step tolerance of a steering cycle (relative).
@@ -275,7 +296,7 @@ impl<M: Dynamics> Search<'_, M> {
         }
         let mut steps = self.set.steps_per_cycle;
         if let Accuracy::Predict { gamma, steps: n } = accuracy {
-            nm.tol = nm.tol.max(INEXACT_MAX * nm.accel_scale);
+            nm.tol = nm.tol.max(PREDICTOR_TOL * nm.accel_scale);
             steps = n;
             nm.dt = self.model.period() / steps as f64;
             nm = nm.dissipative(gamma);
@@ -348,8 +369,10 @@ impl<M: Dynamics> Search<'_, M> {
     fn shoot(&mut self, x0: DVector<f64>) -> Result<Result<Periodic, DVector<f64>>, PeriodicError> {
         let eye = DMatrix::<f64>::identity(NX, NX);
         let scale = self.scale;
-        let factor = |m: &Monodromy| (scale.monodromy(m) - &eye).svd(true, true);
-        // Whether the monodromy in use is that of `best`.
+        // The Newton matrix B ≈ M − I (scaled): exact after a monodromy
+        // cycle, secant-updated after an accepted chord cycle.
+        let mut b = DMatrix::<f64>::zeros(NX, NX);
+        // Whether B is the exact M − I of `best`.
         let mut current = true;
         let mut svd = None;
         let mut best = self.eval_at(&x0, true, Accuracy::Steer(f64::INFINITY))?;
@@ -357,10 +380,11 @@ impl<M: Dynamics> Search<'_, M> {
         let mut failures = 0;
         // Contraction of the last accepted step, and whether the next cycle
         // carries its monodromy.
-        let mut ratio = CHORD_RATIO;
+        let mut ratio = NEWTON_CONTRACTION;
         loop {
             if let Some(m) = best.cycle.monodromy.as_ref() {
-                svd = Some(factor(m));
+                b = scale.monodromy(m) - &eye;
+                svd = Some(b.clone().svd(true, true));
             }
             if best.residual <= self.set.tol {
                 let floquet = best.cycle.monodromy.is_some() || self.exact_near(&best.x);
@@ -373,6 +397,22 @@ impl<M: Dynamics> Search<'_, M> {
                     best = self.eval_at(&x, !floquet, Accuracy::Full)?;
                     current = best.cycle.monodromy.is_some();
                     continue;
+                }
+                if let (Some(_), Some(s)) = (&best.cycle.monodromy, &svd) {
+                    // Converged with the orbit's exact monodromy but maybe
+                    // only just (a chord–Broyden finish): one Newton step
+                    // with it leaves ‖G‖ far below the tolerance, so the
+                    // orbit is reproducible even where it is unstable.
+                    let cutoff = SINGULAR_CUTOFF * s.singular_values.max();
+                    if best.residual > POLISH * self.set.tol && self.cycles_left() {
+                        if let Ok(dx) = s.solve(&(&best.x - &best.g), cutoff) {
+                            match self.eval_at(&(&best.x + dx), false, Accuracy::Full) {
+                                Ok(t) if t.residual < best.residual => best = t,
+                                Ok(_) | Err(PeriodicError::Step { .. }) => {}
+                                Err(e) => return Err(e),
+                            }
+                        }
+                    }
                 }
                 return Ok(Ok(self.done(best, Acceleration::Shooting)));
             }
@@ -422,6 +462,10 @@ impl<M: Dynamics> Search<'_, M> {
                 Err(err) => return Err(err),
             };
             if trial.residual < best.residual {
+                if trial.cycle.monodromy.is_none() && best.residual <= SECANT_BELOW {
+                    broyden(&mut b, &(&trial.x - &best.x), &(&trial.g - &trial.x - (&best.g - &best.x)));
+                    svd = Some(b.clone().svd(true, true));
+                }
                 ratio = trial.residual / best.residual;
                 if step >= radius {
                     radius *= 2.0;
@@ -437,7 +481,7 @@ impl<M: Dynamics> Search<'_, M> {
                 let x = best.x.clone();
                 best = self.eval_at(&x, true, Accuracy::Steer(best.residual))?;
                 current = true;
-                ratio = CHORD_RATIO;
+                ratio = NEWTON_CONTRACTION;
             } else {
                 // Rejected with the exact monodromy: shorter steps.
                 radius = 0.5 * step.min(radius);
@@ -587,6 +631,18 @@ impl<M: Dynamics> Search<'_, M> {
             reached = Some(g);
         }
         Err(give_up(self.stats.cycles, residual))
+    }
+}
+
+/// Broyden's rank-one secant update of B ≈ ∂G/∂X after a step Δx that
+/// changed G by ΔG: B ← B + (ΔG − B Δx) Δxᵀ / |Δx|² (the "good" update,
+/// Dennis & Schnabel, Numerical Methods for Unconstrained Optimization,
+/// §8.1): the least change of B for which B Δx = ΔG.
+fn broyden(b: &mut DMatrix<f64>, dx: &DVector<f64>, dg: &DVector<f64>) {
+    let n2 = dx.norm_squared();
+    if n2 > 0.0 {
+        let u = (dg - &*b * dx) / n2;
+        *b += u * dx.transpose();
     }
 }
 
