@@ -65,6 +65,8 @@ pub struct Options<'a> {
     /// instant of a nearby cycle, so modified Newton contracts by O(|ΔX|)
     /// (the carried one is a step Δt away, where the stiff modes have
     /// turned); empty (or of another step count) to carry the matrix over.
+    /// Only with these does a step's first Newton iteration use the previous
+    /// step's contraction estimate ([`super::newmark::Carry::eta`]).
     pub matrices: &'a [Jacobian],
 }
 

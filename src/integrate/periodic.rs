@@ -24,9 +24,12 @@
 //!   step is limited to a trust radius that halves when a step fails to
 //!   reduce ‖G‖∞ and doubles after a good one; between monodromy cycles
 //!   the Newton matrix B ≈ M − I is updated by Broyden's rank-one secant
-//!   formula after every accepted cycle (chord–Broyden iterations, a
-//!   tenth of a monodromy cycle each) while ‖G‖ contracts by at least
-//!   [`CHORD_RATIO`] per cycle, and M is rebuilt otherwise. Each shooting cycle starts its steps' Newton
+//!   formula after every accepted cycle from a mismatch below
+//!   `SECANT_BELOW` (chord–Broyden iterations, a plain cycle each) while
+//!   ‖G‖ shrinks to at most [`CHORD_RATIO`] of the last per cycle, and M
+//!   is rebuilt otherwise; a search that converges just under the
+//!   tolerance on a cycle with its monodromy takes one more Newton step
+//!   with it (`POLISH`). Each shooting cycle starts its steps' Newton
 //!   iterations from the previous cycle corrected by the step
 //!   sensitivities of the last monodromy cycle
 //!   ([`super::cycle::Options::reference`]), and a
@@ -89,11 +92,11 @@ pub fn predictor_steps(steps: usize) -> usize {
     (steps / PREDICTOR_COARSENING).max(PREDICTOR_MIN_STEPS.min(steps))
 }
 
-/// Keep the Broyden-updated Newton matrix while ‖G‖ shrinks by at least
-/// this per cycle; rebuild the monodromy otherwise. A chord cycle costs a
-/// tenth of a monodromy cycle and each secant update improves the next
-/// step, so a slow contraction still pays (on the benchmark 0.9 took 71 ms
-/// against 93 ms for 0.1 without updates, docs/numerics.md).
+/// Keep the Broyden-updated Newton matrix while ‖G‖ shrinks to at most
+/// this share of the last per cycle; rebuild the monodromy otherwise. A
+/// chord cycle costs about a seventh of a monodromy cycle and each secant
+/// update improves the next step, so a slow contraction still pays
+/// (docs/numerics.md compares the variants measured).
 pub const CHORD_RATIO: f64 = 0.9;
 /// The contraction expected of the first Newton step after a monodromy is
 /// built (its steering tolerance and whether it is run as the last cycle).
