@@ -251,6 +251,23 @@ fn rigid_benchmark_is_stable_with_a_neutral_in_plane_pair() {
 
 /// A warm start from a neighbour's periodic state (k_α 2 % away) reaches
 /// the same orbit as a cold start, in fewer cycles.
+/// Issue 8's iteration target: the default (cold) search of the benchmark
+/// takes at most 2 Newton iterations per Newmark step on average, and it
+/// builds two monodromies (one to steer, one on the orbit for its
+/// stability; README *Speed*): 6 780 iterations over 3 600 steps and 938
+/// Jacobians when measured.
+#[test]
+fn cold_benchmark_takes_at_most_two_newton_iterations_per_step() {
+    let r = run(&benchmark(ThoraxModel::Compliant));
+    let s = &r.stats;
+    let per_step = s.newton_iterations as f64 / s.steps as f64;
+    eprintln!("{s:?}: {per_step:.3} iterations per step");
+    assert!(per_step <= 2.0, "{per_step}");
+    // Two monodromy cycles of 401 tangents each, plus the few step matrices
+    // the other cycles rebuild.
+    assert!((802..1100).contains(&s.jacobians), "{}", s.jacobians);
+}
+
 #[test]
 fn warm_start_from_a_neighbour() {
     let p = benchmark(ThoraxModel::Compliant);

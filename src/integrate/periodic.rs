@@ -715,3 +715,27 @@ pub fn steady_state_from<M: Dynamics>(
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Broyden's update is the least change of B that satisfies the secant
+    /// equation (Dennis & Schnabel §8.1): B₊ Δx = ΔG, and B₊ v = B v for
+    /// every v ⊥ Δx.
+    #[test]
+    fn broyden_update_meets_the_secant_equation_and_changes_nothing_else() {
+        let n = 5;
+        let mut b = DMatrix::from_fn(n, n, |i, j| 1.0 / (1.0 + i as f64 + 2.0 * j as f64));
+        let b0 = b.clone();
+        let dx = DVector::from_fn(n, |i, _| (i as f64 - 1.5) * 0.3);
+        let dg = DVector::from_fn(n, |i, _| (2.0 * i as f64).sin());
+        broyden(&mut b, &dx, &dg);
+        assert!((&b * &dx - &dg).amax() < 1e-14);
+        // A vector orthogonal to Δx: e_0 minus its projection on Δx.
+        let e0 = DVector::from_fn(n, |i, _| if i == 0 { 1.0 } else { 0.0 });
+        let v = &e0 - &dx * (dx.dot(&e0) / dx.norm_squared());
+        assert!(v.dot(&dx).abs() < 1e-15);
+        assert!((&b * &v - &b0 * &v).amax() < 1e-14);
+    }
+}
