@@ -379,16 +379,20 @@ impl<M: Dynamics> Search<'_, M> {
         let mut current = true;
         let mut svd = None;
         let mut best = self.eval_at(&x0, true, Accuracy::Steer(f64::INFINITY))?;
+        // Whether `best` is new since B was last formed from a monodromy
+        // (its own, if it carries one, then replaces B once).
+        let mut adopt = true;
         let mut radius = TRUST_RADIUS;
         let mut failures = 0;
         // Contraction of the last accepted step, and whether the next cycle
         // carries its monodromy.
         let mut ratio = NEWTON_CONTRACTION;
         loop {
-            if let Some(m) = best.cycle.monodromy.as_ref() {
+            if let (true, Some(m)) = (adopt, best.cycle.monodromy.as_ref()) {
                 b = scale.monodromy(m) - &eye;
                 svd = Some(b.clone().svd(true, true));
             }
+            adopt = false;
             if best.residual <= self.set.tol {
                 let floquet = best.cycle.monodromy.is_some() || self.exact_near(&best.x);
                 if !floquet || !best.full {
@@ -399,6 +403,7 @@ impl<M: Dynamics> Search<'_, M> {
                     let x = best.x.clone();
                     best = self.eval_at(&x, !floquet, Accuracy::Full)?;
                     current = best.cycle.monodromy.is_some();
+                    adopt = true;
                     continue;
                 }
                 if let (Some(_), Some(s)) = (&best.cycle.monodromy, &svd) {
@@ -406,9 +411,8 @@ impl<M: Dynamics> Search<'_, M> {
                     // only just (a chord–Broyden finish): one Newton step
                     // with it leaves ‖G‖ far below the tolerance, so the
                     // orbit is reproducible even where it is unstable.
-                    let cutoff = SINGULAR_CUTOFF * s.singular_values.max();
                     if best.residual > POLISH * self.set.tol && self.cycles_left() {
-                        if let Ok(dx) = s.solve(&(&best.x - &best.g), cutoff) {
+                        if let Some(dx) = newton_step(s, &best) {
                             match self.eval_at(&(&best.x + dx), false, Accuracy::Full) {
                                 Ok(t) if t.residual < best.residual => best = t,
                                 Ok(_) | Err(PeriodicError::Step { .. }) => {}
@@ -431,11 +435,8 @@ impl<M: Dynamics> Search<'_, M> {
             let Some(s) = svd.as_ref() else {
                 return Ok(Err(best.g));
             };
-            let r = &best.g - &best.x;
-            let cutoff = SINGULAR_CUTOFF * s.singular_values.max();
-            let mut dx = match s.solve(&(-&r), cutoff) {
-                Ok(dx) if dx.amax().is_finite() => dx,
-                _ => return Ok(Err(best.g)),
+            let Some(mut dx) = newton_step(s, &best) else {
+                return Ok(Err(best.g));
             };
             let step = dx.amax();
             if step > radius {
@@ -478,12 +479,14 @@ impl<M: Dynamics> Search<'_, M> {
                 }
                 current = trial.cycle.monodromy.is_some();
                 best = trial;
+                adopt = true;
             } else if !current {
                 // Rejected with a monodromy from an earlier state: rebuild it
                 // at the best state (the same cycle once more) and retry.
                 let x = best.x.clone();
                 best = self.eval_at(&x, true, Accuracy::Steer(best.residual))?;
                 current = true;
+                adopt = true;
                 ratio = NEWTON_CONTRACTION;
             } else {
                 // Rejected with the exact monodromy: shorter steps.
@@ -635,6 +638,16 @@ impl<M: Dynamics> Search<'_, M> {
         }
         Err(give_up(self.stats.cycles, residual))
     }
+}
+
+/// The Newton step ΔX = −B⁻¹ G(X) at `e` from the SVD of B, singular
+/// values below [`SINGULAR_CUTOFF`]·σ_max dropped; `None` when it is not
+/// finite.
+fn newton_step(s: &nalgebra::SVD<f64, nalgebra::Dyn, nalgebra::Dyn>, e: &Eval) -> Option<DVector<f64>> {
+    let cutoff = SINGULAR_CUTOFF * s.singular_values.max();
+    s.solve(&(&e.x - &e.g), cutoff)
+        .ok()
+        .filter(|dx| dx.amax().is_finite())
 }
 
 /// Broyden's rank-one secant update of B ≈ ∂G/∂X after a step Δx that
