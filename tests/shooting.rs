@@ -7,6 +7,7 @@
 use flapopt::integrate::cycle::{self, NX};
 use flapopt::integrate::newmark::Newmark;
 use flapopt::integrate::periodic::Scale;
+use flapopt::integrate::record::TimeSeries;
 use flapopt::params::{Acceleration, Params, ThoraxModel};
 use flapopt::physics::model::Model;
 use flapopt::physics::{dof, DofMat, DofVec, NDOF};
@@ -38,6 +39,35 @@ fn newmark(p: &Params, steps: usize) -> Newmark {
     )
 }
 
+/// Plain marching from rest for `cycles` cycles of `steps` steps: the last
+/// cycle's series, or the 0-based cycle whose step failed and why.
+fn march_from_rest(
+    p: &Params,
+    steps: usize,
+    cycles: usize,
+) -> Result<TimeSeries, (usize, cycle::CycleError)> {
+    let m = Model::new(p).unwrap();
+    let nm = newmark(p, steps);
+    let mut stats = Stats::default();
+    let (mut w, mut wd) = (DofVec::zeros(), DofVec::zeros());
+    m.prescribe(&m.driver(0.0), &mut w, &mut wd, &mut DofVec::zeros());
+    let mut last = None;
+    for k in 0..cycles {
+        let c = cycle::run(
+            &m,
+            &nm,
+            steps,
+            (&w, &wd),
+            cycle::Options::plain(),
+            &mut stats,
+        )
+        .map_err(|e| (k, e))?;
+        (w, wd) = (c.end.w, c.end.wd);
+        last = Some(c.series);
+    }
+    Ok(last.expect("at least one cycle"))
+}
+
 /// Shooting (the default), Anderson mixing and plain marching reach the same
 /// L̄ and P̄ within 1e-5 on the rigid and the compliant benchmark. Plain
 /// marching never meets the tolerance (the in-plane ringing does not
@@ -60,19 +90,7 @@ fn shooting_matches_plain_marching_and_anderson() {
         let mut pa = p.clone();
         pa.numerics.acceleration = Acceleration::Anderson;
         let mixed = run(&pa);
-        let m = Model::new(&p).unwrap();
-        let nm = newmark(&p, 800);
-        let mut stats = Stats::default();
-        let (mut w, mut wd) = (DofVec::zeros(), DofVec::zeros());
-        m.prescribe(&m.driver(0.0), &mut w, &mut wd, &mut DofVec::zeros());
-        let mut last = None;
-        for _ in 0..40 {
-            let c =
-                cycle::run(&m, &nm, 800, (&w, &wd), cycle::Options::plain(), &mut stats).unwrap();
-            (w, wd) = (c.end.w, c.end.wd);
-            last = Some(c.series);
-        }
-        let s = last.unwrap();
+        let s = march_from_rest(&p, 800, 40).unwrap_or_else(|(k, e)| panic!("cycle {k}: {e:?}"));
         let mean = |x: &[f64]| x.iter().sum::<f64>() / x.len() as f64;
         let marched_power = match thorax {
             ThoraxModel::Rigid => mean(&s.power_aero_w),
@@ -359,4 +377,42 @@ fn default_search_reaches_an_unstable_beetle_orbit_and_says_so() {
     let (modulus, angle) = (m0[0].hypot(m0[1]), m0[1].atan2(m0[0]).abs().to_degrees());
     assert!((modulus - 1.33).abs() < 0.01, "{modulus}");
     assert!((angle - 139.0).abs() < 2.0, "{angle}");
+}
+
+/// A step too long for the motion fails every solver alike. At k_α 1.14e-3,
+/// k_φ 8.05e-3 and 60° with 10 strips and 100 steps per cycle, shooting
+/// does not converge and plain marching's steps from rest diverge, which
+/// was reported as "the motion runs away"; at 200 steps plain marching from
+/// rest settles on a periodic motion. The search is repeated at the finer
+/// steps (`simulate::simulate_model_from`) and returns that orbit, stable,
+/// with the marched cycle's L̄ and P̄.
+#[test]
+fn a_runaway_verdict_is_rechecked_with_finer_steps() {
+    let mut p = hawkmoth();
+    p.hinge.k_alpha_nm_per_rad = 1.135e-3;
+    p.thorax.k_phi_nm_per_rad = 8.05e-3;
+    p.drive.amplitude_deg = 60.0;
+    p.numerics.strips = 10;
+    p.numerics.steps_per_cycle = 100;
+    let r = run(&p);
+    assert_eq!(r.stats.steps_per_cycle, 200);
+    assert!(
+        r.status.converged && r.stability.stable,
+        "{:?}",
+        r.stability
+    );
+    // At 100 steps a step of the second cycle from rest diverges (measured).
+    let coarse = march_from_rest(&p, 100, 40);
+    eprintln!("100 steps: {:?}", coarse.as_ref().err());
+    assert!(coarse.is_err(), "plain marching at 100 steps did not fail");
+    // 60 cycles at 200 steps: the in-plane ringing, which plain marching
+    // does not damp, leaves ΔL̄ 1.3e-6 and ΔP̄ 1.9e-8 (measured); 10× that.
+    let s = march_from_rest(&p, 200, 60).unwrap_or_else(|(k, e)| panic!("cycle {k}: {e:?}"));
+    let mean = |x: &[f64]| x.iter().sum::<f64>() / x.len() as f64;
+    let (dl, dp) = (
+        rel(mean(&s.lift_n), r.mean_lift_n),
+        rel(mean(&s.power_w), r.mean_power_w),
+    );
+    eprintln!("marched at 200 steps vs the result: ΔL̄ {dl:.2e}, ΔP̄ {dp:.2e}");
+    assert!(dl < 1.3e-5 && dp < 1.9e-7, "ΔL̄ {dl:.2e}, ΔP̄ {dp:.2e}");
 }

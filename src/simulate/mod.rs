@@ -174,8 +174,9 @@ pub enum Verdict {
     /// stayed `residual` over `cycles` cycles.
     DoesNotSettle { cycles: usize, residual: f64 },
     /// Its Newmark steps fail as well (Newton diverges from every start
-    /// tried): the motion from rest runs away.
-    RunsAway,
+    /// tried), at `steps_per_cycle` steps per cycle (after the refinements of
+    /// [`simulate_model_from`]): the motion from rest runs away.
+    RunsAway { steps_per_cycle: usize },
 }
 
 impl std::fmt::Display for Verdict {
@@ -185,9 +186,9 @@ impl std::fmt::Display for Verdict {
                 f,
                 "verdict: no periodic orbit attracts the motion from rest (it does not settle in {cycles} cycles, mismatch still {residual:.2e}), and the solvers found none nearby"
             ),
-            Verdict::RunsAway => write!(
+            Verdict::RunsAway { steps_per_cycle } => write!(
                 f,
-                "verdict: plain marching from rest fails too (its Newmark steps diverge: the motion runs away), and the solvers found no periodic orbit"
+                "verdict: plain marching from rest fails too (its Newmark steps diverge, at {steps_per_cycle} steps per cycle as well: the motion runs away), and the solvers found no periodic orbit"
             ),
         }
     }
@@ -261,17 +262,37 @@ pub fn simulate_model(model: &Model, set: &PeriodicSettings) -> Result<SimResult
 /// (an unstable orbit that mixing converges to is reported as unstable).
 /// Where none finds one, [`SimError::NoPeriodicState`] carries every
 /// solver's error and what plain marching from rest did ([`Verdict`]).
+///
+/// Where plain marching's steps diverge too (the verdict [`Verdict::RunsAway`])
+/// the whole sequence is repeated with twice the steps per cycle, within the
+/// same [`MAX_REFINEMENTS`] doublings of the requested steps: a step too long
+/// for the motion fails every solver alike, and a designer would otherwise be
+/// told that a motion runs away which a finer step marches to a periodic state.
 pub fn simulate_model_from(
     model: &Model,
     set: &PeriodicSettings,
     start: Option<&PeriodicState>,
 ) -> Result<SimResult, SimError> {
-    let first = match search(model, set, start, MAX_REFINEMENTS) {
-        Ok(r) => return Ok(r),
-        Err(e) => e,
-    };
-    // The steps per cycle the requested solver ended at (after refinements).
-    let steps = match &first {
+    let mut at = *set;
+    let mut left = MAX_REFINEMENTS;
+    loop {
+        match attempt(model, &at, start, left) {
+            Err(SimError::NoPeriodicState {
+                verdict: Verdict::RunsAway { .. },
+                first,
+                ..
+            }) if refined(&first, at.steps_per_cycle) < left => {
+                left -= refined(&first, at.steps_per_cycle) + 1;
+                at.steps_per_cycle = first_steps(&first).unwrap_or(at.steps_per_cycle) * 2;
+            }
+            other => return other,
+        }
+    }
+}
+
+/// The steps per cycle a failed search ended at (after its refinements).
+fn first_steps(e: &SimError) -> Option<usize> {
+    match e {
         SimError::NotPeriodic {
             steps_per_cycle, ..
         } => Some(*steps_per_cycle),
@@ -279,7 +300,30 @@ pub fn simulate_model_from(
             Some(at.steps_per_cycle)
         }
         _ => None,
+    }
+}
+
+/// How many doublings from `steps` the failed search `e` made.
+fn refined(e: &SimError, steps: usize) -> usize {
+    let end = first_steps(e).unwrap_or(steps).max(steps);
+    (end / steps).trailing_zeros() as usize
+}
+
+/// One round of [`simulate_model_from`]: the requested solver (with up to
+/// `refinements` doublings of the steps after a failed step), then the
+/// fallbacks from rest at the steps it ended at.
+fn attempt(
+    model: &Model,
+    set: &PeriodicSettings,
+    start: Option<&PeriodicState>,
+    refinements: usize,
+) -> Result<SimResult, SimError> {
+    let first = match search(model, set, start, refinements) {
+        Ok(r) => return Ok(r),
+        Err(e) => e,
     };
+    // The steps per cycle the requested solver ended at (after refinements).
+    let steps = first_steps(&first);
     let fallbacks: &[Acceleration] = match set.acceleration {
         _ if steps.is_none() => &[],
         Acceleration::Shooting => &[Acceleration::Anderson, Acceleration::None],
@@ -312,7 +356,11 @@ pub fn simulate_model_from(
             cycles: *cycles,
             residual: *residual,
         },
-        _ => Verdict::RunsAway,
+        last => Verdict::RunsAway {
+            steps_per_cycle: last
+                .and_then(|(_, e)| first_steps(e))
+                .unwrap_or(set.steps_per_cycle),
+        },
     };
     Err(SimError::NoPeriodicState {
         requested: set.acceleration.name(),
