@@ -219,11 +219,22 @@ impl ParamError {
     }
 }
 
+/// A value for an error message: as Rust prints it, in exponent form when
+/// the digits would run long (below 1e-6 or from 1e15: `1e308`, not 309
+/// digits).
+pub fn shown(v: f64) -> String {
+    if v != 0.0 && v.is_finite() && !(1e-6..1e15).contains(&v.abs()) {
+        format!("{v:e}")
+    } else {
+        v.to_string()
+    }
+}
+
 fn positive(field: &str, v: f64) -> Result<(), ParamError> {
     if v.is_finite() && v > 0.0 {
         Ok(())
     } else {
-        Err(ParamError::new(field, v, "must be finite and > 0"))
+        Err(ParamError::new(field, shown(v), "must be finite and > 0"))
     }
 }
 
@@ -231,7 +242,7 @@ fn non_negative(field: &str, v: f64) -> Result<(), ParamError> {
     if v.is_finite() && v >= 0.0 {
         Ok(())
     } else {
-        Err(ParamError::new(field, v, "must be finite and >= 0"))
+        Err(ParamError::new(field, shown(v), "must be finite and >= 0"))
     }
 }
 
@@ -288,7 +299,7 @@ impl Params {
         let f_max = self.drive.frequency_hz * limit / speed;
         Err(ParamError::new(
             "drive.frequency_hz",
-            self.drive.frequency_hz,
+            shown(self.drive.frequency_hz),
             &format!(
                 "must be <= {f_max:.4} Hz at this amplitude and span: the driver's peak tip \
                  speed would be {speed:.3e} m/s, above Mach {MAX_TIP_MACH} ({limit:.0} m/s), where \
@@ -308,7 +319,7 @@ impl Params {
         if !(w.poisson_ratio > -1.0 && w.poisson_ratio < 0.5) {
             return Err(ParamError::new(
                 "wing.poisson_ratio",
-                w.poisson_ratio,
+                shown(w.poisson_ratio),
                 "must lie in (-1, 0.5)",
             ));
         }
@@ -319,7 +330,7 @@ impl Params {
         if t.model == ThoraxModel::Compliant && t.k_phi_nm_per_rad <= 0.0 {
             return Err(ParamError::new(
                 "thorax.k_phi_nm_per_rad",
-                t.k_phi_nm_per_rad,
+                shown(t.k_phi_nm_per_rad),
                 "must be > 0 for the compliant thorax (use model = \"rigid\" for the stiff limit)",
             ));
         }
@@ -330,14 +341,14 @@ impl Params {
         if !(d.amplitude_deg > 0.0 && d.amplitude_deg <= 180.0) {
             return Err(ParamError::new(
                 "drive.amplitude_deg",
-                d.amplitude_deg,
+                shown(d.amplitude_deg),
                 "must lie in (0, 180]",
             ));
         }
         if d.waveform == Waveform::SmoothedTriangle && !(d.triangle_k > 0.0 && d.triangle_k < 1.0) {
             return Err(ParamError::new(
                 "drive.triangle_k",
-                d.triangle_k,
+                shown(d.triangle_k),
                 "must lie in (0, 1)",
             ));
         }
@@ -362,7 +373,7 @@ impl Params {
         if !(n.periodic_tol.is_finite() && n.periodic_tol > 0.0 && n.periodic_tol < 1.0) {
             return Err(ParamError::new(
                 "numerics.periodic_tol",
-                n.periodic_tol,
+                shown(n.periodic_tol),
                 "must lie in (0, 1)",
             ));
         }
@@ -374,6 +385,19 @@ impl Params {
 mod tests {
     use super::*;
     use crate::physics::drive::Drive as Waveforms;
+
+    /// An error message shows a huge or tiny value in exponent form, and
+    /// the ordinary ones as typed; the message stays one short line.
+    #[test]
+    fn error_values_are_shown_compactly() {
+        for (v, text) in [(1e308, "1e308"), (-2.5e-7, "-2.5e-7"), (60.0, "60"), (0.3, "0.3"), (0.0, "0")] {
+            assert_eq!(shown(v), text);
+        }
+        let mut p = crate::test_models::hawkmoth();
+        p.drive.amplitude_deg = 1e308;
+        let e = p.validate().unwrap_err().to_string();
+        assert_eq!(e, "drive.amplitude_deg = 1e308: must lie in (0, 180]");
+    }
 
     /// The analytic peak rate is the sampled maximum of the drive's φ̇.
     #[test]
