@@ -2,7 +2,8 @@
 //! cycle means) of the default benchmark problem
 //! (`problems/hawkmoth_benchmark.toml` at its default numerics): the
 //! periodic solvers side by side (shooting, the default, and Anderson mixing),
-//! cold from rest and warm from a neighbour 2 % away in k_α, the cost of the
+//! cold from rest, warm from a neighbour 2 % away in k_α and from the
+//! design's own periodic state (the floor of a warm start), the cost of the
 //! Floquet analysis alone, and how the cost scales with strips and steps.
 //! The work counters (`stats`) of each solver are printed once.
 //!
@@ -68,6 +69,14 @@ fn solvers(c: &mut Criterion) {
     }
     g.bench_function("warm_shooting_kalpha_2pc", |b| {
         b.iter(|| simulate_from(&q, &start).expect("converges").mean_lift_n)
+    });
+    // The best start a warm search can have: the design's own periodic
+    // state (a floor for every warm start from a neighbour).
+    let own = hawkmoth();
+    let o = simulate_from(&own, &start).expect("converges");
+    eprintln!("warm (own orbit): cycles {}, stats {:?}", o.cycles, o.stats);
+    g.bench_function("warm_shooting_own_orbit", |b| {
+        b.iter(|| simulate_from(&own, &start).expect("converges").mean_lift_n)
     });
     g.finish();
 }
