@@ -273,19 +273,24 @@ pub fn simulate_model_from(
     set: &PeriodicSettings,
     start: Option<&PeriodicState>,
 ) -> Result<SimResult, SimError> {
+    let most = set.steps_per_cycle << MAX_REFINEMENTS;
     let mut at = *set;
-    let mut left = MAX_REFINEMENTS;
     loop {
-        match attempt(model, &at, start, left) {
+        let doublings = (most / at.steps_per_cycle).trailing_zeros() as usize;
+        let r = attempt(model, &at, start, doublings);
+        // The steps the requested solver ended at, where the verdict is
+        // "runs away".
+        let end = match &r {
             Err(SimError::NoPeriodicState {
                 verdict: Verdict::RunsAway { .. },
                 first,
                 ..
-            }) if refined(&first, at.steps_per_cycle) < left => {
-                left -= refined(&first, at.steps_per_cycle) + 1;
-                at.steps_per_cycle = first_steps(&first).unwrap_or(at.steps_per_cycle) * 2;
-            }
-            other => return other,
+            }) => first_steps(first),
+            _ => None,
+        };
+        match end {
+            Some(end) if end < most => at.steps_per_cycle = 2 * end,
+            _ => return r,
         }
     }
 }
@@ -301,12 +306,6 @@ fn first_steps(e: &SimError) -> Option<usize> {
         }
         _ => None,
     }
-}
-
-/// How many doublings from `steps` the failed search `e` made.
-fn refined(e: &SimError, steps: usize) -> usize {
-    let end = first_steps(e).unwrap_or(steps).max(steps);
-    (end / steps).trailing_zeros() as usize
 }
 
 /// One round of [`simulate_model_from`]: the requested solver (with up to
