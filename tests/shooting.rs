@@ -277,6 +277,7 @@ fn rigid_benchmark_is_stable_with_a_neutral_in_plane_pair() {
 #[test]
 fn cold_benchmark_takes_at_most_two_newton_iterations_per_step() {
     let r = run(&benchmark(ThoraxModel::Compliant));
+    assert_eq!(r.status.refined_from, None);
     let s = &r.stats;
     let per_step = s.newton_iterations as f64 / s.steps as f64;
     eprintln!("{s:?}: {per_step:.3} iterations per step");
@@ -396,6 +397,7 @@ fn a_runaway_verdict_is_rechecked_with_finer_steps() {
     p.numerics.steps_per_cycle = 100;
     let r = run(&p);
     assert_eq!(r.stats.steps_per_cycle, 200);
+    assert_eq!(r.status.refined_from, Some(100));
     assert!(
         r.status.converged && r.stability.stable,
         "{:?}",

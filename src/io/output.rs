@@ -209,9 +209,12 @@ pub fn simulate_text(origin: &str, r: &SimResult) -> String {
         st.max_floquet_modulus,
         st.in_plane_modulus
     );
+    let refined = r.status.refined_from.map_or(String::new(), |n| {
+        format!(", refined from the {n} requested: a step or every solver failed at fewer")
+    });
     let _ = writeln!(
         t,
-        "  work                      {} steps ({} per cycle), {} Newton iterations, {} residuals, {} factorizations",
+        "  work                      {} steps ({} per cycle{refined}), {} Newton iterations, {} residuals, {} factorizations",
         s.steps, s.steps_per_cycle, s.newton_iterations, s.residual_evaluations, s.factorizations
     );
     t
@@ -242,6 +245,7 @@ pub(crate) mod tests {
                 converged: true,
                 warm_start: false,
                 fallback_from: None,
+                refined_from: None,
             },
             stability: Stability {
                 max_floquet_modulus: 0.63,

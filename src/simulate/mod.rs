@@ -38,6 +38,11 @@ pub struct Status {
     /// fallback from rest ([`simulate_model_from`]).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub fallback_from: Option<String>,
+    /// The steps per cycle requested, when the result was marched with more
+    /// (`stats.steps_per_cycle`): after a failed step, or a "runs away"
+    /// verdict at the fewer ([`simulate_model_from`]).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub refined_from: Option<usize>,
 }
 
 /// A periodic cycle-start state X = (w, ẇ), w = [φ_w, α, η1, η2, u, ζ1, ζ2]
@@ -290,7 +295,14 @@ pub fn simulate_model_from(
         };
         match end {
             Some(end) if end < most => at.steps_per_cycle = 2 * end,
-            _ => return r,
+            _ => {
+                return r.map(|mut r| {
+                    if r.stats.steps_per_cycle != set.steps_per_cycle {
+                        r.status.refined_from = Some(set.steps_per_cycle);
+                    }
+                    r
+                })
+            }
         }
     }
 }
@@ -393,6 +405,7 @@ fn search(
                     converged: p.stats.periodic_residual <= set.tol,
                     warm_start: start.is_some(),
                     fallback_from: None,
+                    refined_from: None,
                 };
                 let stability = p
                     .monodromy
