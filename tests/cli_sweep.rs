@@ -135,7 +135,7 @@ fn one_axis_rows_equal_simulate_and_plots_decode() {
         header.join(","),
         "index,amplitude_deg,mean_lift_n,mean_power_w,mean_positive_power_w,\
          lift_per_power_n_per_w,phi_w_amplitude_deg,alpha_amplitude_deg,\
-         tip_twist_amplitude_deg,tip_bending_amplitude_deg,phase_lag_deg,cycles,\
+         tip_twist_amplitude_deg,tip_bending_amplitude_deg,phase_lag_deg,cycles,steps_per_cycle,\
          max_floquet_modulus,stable,error"
     );
     assert_eq!(rows.len(), 3);

@@ -34,7 +34,7 @@ impl Quantity {
 }
 
 /// What every point reports, in CSV column order.
-pub const QUANTITIES: [Quantity; 12] = [
+pub const QUANTITIES: [Quantity; 13] = [
     Quantity {
         column: "mean_lift_n",
         symbol: "L̄",
@@ -114,6 +114,14 @@ pub const QUANTITIES: [Quantity; 12] = [
         unit: "",
         plotted: false,
         get: |r| r.cycles as f64,
+    },
+    Quantity {
+        column: "steps_per_cycle",
+        symbol: "steps",
+        name: "steps per cycle marched (more than requested after a refinement)",
+        unit: "",
+        plotted: false,
+        get: |r| r.stats.steps_per_cycle as f64,
     },
     Quantity {
         column: "max_floquet_modulus",
