@@ -11,8 +11,8 @@
 //! - The wing (hawkmoth benchmark, small numerics 10 strips × 100 steps per
 //!   cycle, min lift 0.02 N, the shipped box): with net and with positive
 //!   power every seed tried ends within 1 % of the best PL any method
-//!   found in 100 evaluations, and one seed gives the same history on 1
-//!   and 2 threads.
+//!   found in 100 evaluations, 18 of positive-power seeds 1–20 do, and
+//!   one seed gives the same history on 1 and 2 threads.
 
 use flapopt::io::problem::HAWKMOTH_BENCHMARK;
 use flapopt::io::{parse_overrides, ProblemFile};
@@ -161,6 +161,29 @@ fn wing_answer_does_not_depend_on_the_seed_with_net_power() {
 #[test]
 fn wing_answer_does_not_depend_on_the_seed_with_positive_power() {
     seeds_reach("positive", POSITIVE_BEST_PL);
+}
+
+/// Over positive-power seeds 1–20 at most 2 miss the best PL by more than
+/// 1 % (README *Optimizers*: seeds 14 and 15 end in the stiff basin at
+/// 0.2041; which seeds miss moves with any change to the solver's path).
+#[test]
+fn eighteen_of_twenty_positive_power_seeds_reach_the_best() {
+    let missed: Vec<(u64, f64)> = (1..=20)
+        .filter_map(|seed| {
+            let r = wing_run("positive", seed, 100);
+            let pl = r
+                .best_record()
+                .and_then(|b| b.objective())
+                .unwrap_or(f64::NAN);
+            (!(pl >= 0.99 * POSITIVE_BEST_PL)).then_some((seed, pl))
+        })
+        .collect();
+    eprintln!("positive power, seeds 1-20: missed {missed:?}");
+    assert!(
+        missed.len() <= 2,
+        "{} of 20 missed: {missed:?}",
+        missed.len()
+    );
 }
 
 #[test]
