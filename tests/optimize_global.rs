@@ -171,11 +171,8 @@ fn eighteen_of_twenty_positive_power_seeds_reach_the_best() {
     let missed: Vec<(u64, f64)> = (1..=20)
         .filter_map(|seed| {
             let r = wing_run("positive", seed, 100);
-            let pl = r
-                .best_record()
-                .and_then(|b| b.objective())
-                .unwrap_or(f64::NAN);
-            (!(pl >= 0.99 * POSITIVE_BEST_PL)).then_some((seed, pl))
+            let pl = r.best_record().and_then(|b| b.objective()).unwrap_or(0.0);
+            (pl < 0.99 * POSITIVE_BEST_PL).then_some((seed, pl))
         })
         .collect();
     eprintln!("positive power, seeds 1-20: missed {missed:?}");
