@@ -282,7 +282,7 @@ pub fn simulate_model_from(
     let mut at = *set;
     loop {
         let doublings = (most / at.steps_per_cycle).trailing_zeros() as usize;
-        let r = attempt(model, &at, start, doublings);
+        let r = round(model, &at, start, doublings);
         // The steps the requested solver ended at, where the verdict is
         // "runs away".
         let end = match &r {
@@ -323,7 +323,7 @@ fn first_steps(e: &SimError) -> Option<usize> {
 /// One round of [`simulate_model_from`]: the requested solver (with up to
 /// `refinements` doublings of the steps after a failed step), then the
 /// fallbacks from rest at the steps it ended at.
-fn attempt(
+fn round(
     model: &Model,
     set: &PeriodicSettings,
     start: Option<&PeriodicState>,
