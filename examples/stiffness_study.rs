@@ -197,7 +197,10 @@ fn img(name: &str) -> std::path::PathBuf {
     Path::new(IMG).join(name)
 }
 
-fn maps_section(maps: &Maps, lift: f64) -> String {
+fn maps_section(maps: &Maps, lift: f64, cfg: &Config) -> String {
+    let stable = maps.col("stable");
+    let converged = stable.iter().flatten().count();
+    let unstable = stable.iter().flatten().filter(|&&v| v == 0.0).count();
     let mut s = String::new();
     let w = &mut s;
     let (x, y) = (&maps.axes[0], &maps.axes[1]);
@@ -210,9 +213,12 @@ fn maps_section(maps: &Maps, lift: f64) -> String {
     writeln!(
         w,
         "{} × {} log-spaced points over the shipped `[optimize]` box (k_α {}–{}, k_φ {}–{} N·m/rad), \
-         {} failed (grey, hatched), {:.0} s. Red: the iso-line L̄ = {} N (feasible on the side of larger L̄).\n",
+         at {} strips × {} steps per cycle, {} failed (grey, hatched), {:.0} s. Red: the iso-line L̄ = {} N \
+         (feasible on the side of larger L̄). {} of the {} converged points have an unstable orbit \
+         (largest Floquet multiplier above 1): the stability at these coarse numerics is not the \
+         file's (docs/numerics.md, *Newton shooting*, compares the two).\n",
         x.n, y.n, human(x.min), human(x.max), human(y.min), human(y.max),
-        maps.failed, maps.seconds, human(lift)
+        cfg.strips, cfg.steps, maps.failed, maps.seconds, human(lift), unstable, converged
     )
     .unwrap();
     for (file, what) in [
@@ -676,7 +682,7 @@ fn main() -> Res<()> {
     let opt_seconds = t_opt.elapsed().as_secs_f64();
     let mut doc = String::from("# Root- and thorax-stiffness study (hawkmoth benchmark)\n\n");
     let body = [
-        maps_section(&maps, lift),
+        maps_section(&maps, lift, &cfg),
         optima_section(&cfg, &optima, lift, opt_seconds),
         time_histories(&optima)?,
         conclusions(&optima, &benchmark()?)?,
