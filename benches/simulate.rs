@@ -122,6 +122,16 @@ fn floquet(c: &mut Criterion) {
     g.bench_function("cycle_with_monodromy", |b| {
         b.iter(|| cycle(Options::with_monodromy()))
     });
+    // The same, with the second half's tangents reflected from the first
+    // half's (half-period symmetry, as the search's cycle on the orbit).
+    g.bench_function("cycle_with_mirrored_monodromy", |b| {
+        b.iter(|| {
+            cycle(Options {
+                mirror: Some(flapopt::integrate::periodic::MIRROR_LIMIT),
+                ..Options::with_monodromy()
+            })
+        })
+    });
     g.bench_function("cycle_plain", |b| b.iter(|| cycle(Options::plain())));
     // The kernels one step is made of, at the orbit's cycle start.
     let (d, wdd) = (m.driver(0.0), w * 0.0 + wd * 1.0);

@@ -45,11 +45,9 @@ fn free_vibration_conserves_energy() {
             (&w, &DofVec::zeros()),
             &DofVec::zeros(),
             &mut Carry::default(),
-            false,
             &mut stats,
         )
-        .unwrap()
-        .state;
+        .unwrap();
     let energy = |s: &State| {
         let (t, v) = m.energy(&d, &s.w, &s.wd);
         t + v
@@ -59,10 +57,7 @@ fn free_vibration_conserves_energy() {
     let mut worst: f64 = 0.0;
     let mut alpha_max: f64 = 0.0;
     for _ in 0..20 * steps_per_period {
-        s = nm
-            .step(&m, &s, &s.wdd, &mut jac, false, &mut stats)
-            .unwrap()
-            .state;
+        s = nm.step(&m, &s, &s.wdd, &mut jac, &mut stats).unwrap();
         worst = worst.max((energy(&s) / e0 - 1.0).abs());
         alpha_max = alpha_max.max(s.w[dof::ALPHA].abs());
     }

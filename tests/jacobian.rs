@@ -2,8 +2,11 @@
 //! numbers through the residual, the aerodynamics strip by strip) against central differences of the
 //! residual and against the independent `Model::acceleration_jacobian`, and
 //! the hand-written strain-energy gradient against the dual-number one, at
-//! random states (MODEL.md §3, §5).
+//! random states (MODEL.md §3, §5); and the half-period mirror symmetry the
+//! monodromy cycles use (`Dynamics::half_period_reflection`).
 
+use flapopt::integrate::dynamics::Dynamics;
+use flapopt::params::{ThoraxModel, Waveform};
 use flapopt::physics::geometry::gauss;
 use flapopt::physics::model::Model;
 use flapopt::physics::{DofMat, DofVec, NDOF};
@@ -108,5 +111,61 @@ fn hand_strain_gradient_matches_dual_gradient_at_random_states() {
         w *= k;
         let (a, b) = (m.plate.gradient(&st, &w), m.plate.gradient_dual(&st, &w));
         assert!((a - b).amax() <= 1e-12 * b.amax(), "{a} vs {b}");
+    }
+}
+
+/// f(Rw, Rẇ, Rẅ; t + T/2) = R f(w, ẇ, ẅ; t) and ∂f there = R ∂f R, with R
+/// the wing's mirror signs (φ_w, α, η, ζ reversed, u kept; MODEL.md §§1–4),
+/// at random states and times, for both thorax models and waveforms: the
+/// symmetry holds to rounding, not approximately (it is what lets a cycle's
+/// second half reuse its first half's partial derivatives).
+#[test]
+fn the_equations_are_mirror_symmetric_over_half_a_period() {
+    let mut g = Lcg(11);
+    for (thorax, waveform) in [
+        (ThoraxModel::Compliant, Waveform::Harmonic),
+        (ThoraxModel::Rigid, Waveform::Harmonic),
+        (ThoraxModel::Compliant, Waveform::SmoothedTriangle),
+    ] {
+        let mut p = hawkmoth();
+        p.thorax.model = thorax;
+        p.drive.waveform = waveform;
+        let m = Model::new(&p).unwrap();
+        let r = m.half_period_reflection().expect("the wing is symmetric");
+        let rr = r * r.transpose();
+        let half = 0.5 * m.drive.period();
+        for _ in 0..5 {
+            let (mut w, mut wd, mut wdd) = g.state();
+            let t = 0.5 * (g.next() + 1.0) * half;
+            let (d, d2) = (m.driver(t), m.driver(t + half));
+            m.prescribe(&d, &mut w, &mut wd, &mut wdd);
+            let (rw, rwd, rwdd) = (
+                r.component_mul(&w),
+                r.component_mul(&wd),
+                r.component_mul(&wdd),
+            );
+            // The prescribed φ_w of the rigid thorax reflects with the driver.
+            assert!(
+                (d2.phi + d.phi).abs() <= 1e-12 * d.phi.abs().max(1e-3),
+                "{thorax:?}"
+            );
+            let f = m.forces(&d, &w, &wd, &wdd).residual;
+            let f2 = m.forces(&d2, &rw, &rwd, &rwdd).residual;
+            let err = (f2 - r.component_mul(&f)).amax();
+            assert!(
+                err <= 1e-9 * f.amax(),
+                "{thorax:?} {waveform:?}: {err:e} of {:e}",
+                f.amax()
+            );
+            let (a, b) = (m.tangent(&w, &wd, &wdd), m.tangent(&rw, &rwd, &rwdd));
+            for (x, y) in [(a.f_w, b.f_w), (a.f_wd, b.f_wd), (a.f_wdd, b.f_wdd)] {
+                let err = (y - x.component_mul(&rr)).amax();
+                assert!(
+                    err <= 1e-9 * x.amax(),
+                    "{thorax:?}: {err:e} of {:e}",
+                    x.amax()
+                );
+            }
+        }
     }
 }

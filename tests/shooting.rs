@@ -5,6 +5,7 @@
 //! plate, the benchmark's stability verdict, and warm starts.
 
 use flapopt::integrate::cycle::{self, NX};
+use flapopt::integrate::floquet::analyse;
 use flapopt::integrate::newmark::Newmark;
 use flapopt::integrate::periodic::Scale;
 use flapopt::integrate::record::TimeSeries;
@@ -184,6 +185,56 @@ fn monodromy_matches_finite_differences_of_the_cycle_map() {
 /// maps each mode's λ = ±iω to (1 + λΔt/2)/(1 − λΔt/2) per step, so the
 /// multipliers are exactly those numbers to the N-th power; the slowest
 /// mode's also approaches the continuous exp(λT) within N(ωΔt)³/12.
+/// On the benchmark's periodic orbit (symmetric over half a period), a
+/// monodromy cycle whose second half takes the reflected partial
+/// derivatives of its first (`Options::mirror`) builds half the tangents and
+/// agrees with the exact one (the same cycle built step by step) to the
+/// order of its mirror offset; from rest, far from the orbit, it builds all.
+#[test]
+fn a_mirrored_monodromy_matches_the_exact_one_on_the_orbit() {
+    let p = benchmark(ThoraxModel::Compliant);
+    let r = run(&p);
+    let m = Model::new(&p).unwrap();
+    let steps = 400;
+    let nm = newmark(&p, steps);
+    let sc = Scale::of(&m);
+    let limit = flapopt::integrate::periodic::MIRROR_LIMIT;
+    let cycle = |(w, wd): (&DofVec, &DofVec), mirror| {
+        let mut stats = Stats::default();
+        let opts = cycle::Options {
+            mirror,
+            ..cycle::Options::with_monodromy()
+        };
+        let c = cycle::march(&m, &nm, steps, (w, wd), opts, &mut stats).unwrap();
+        (
+            sc.monodromy(&c.monodromy.unwrap()),
+            c.mirror_offset,
+            stats.jacobians,
+        )
+    };
+    let (w, wd) = (r.periodic_state.w.into(), r.periodic_state.wd.into());
+    let (exact, off0, n0) = cycle((&w, &wd), None);
+    let (mirrored, off, n) = cycle((&w, &wd), Some(limit));
+    let err = (&mirrored - &exact).amax();
+    eprintln!(
+        "mirror offset {off:.2e}: |ΔM| {err:.2e} of {:.2e}; tangents {n} vs {n0}",
+        exact.amax()
+    );
+    // Each cycle also rebuilds a couple of step matrices in its Newton
+    // iterations; the instants T/2, …, T take no tangents of their own.
+    assert_eq!(off0, 0.0);
+    assert_eq!(n0 - n, steps / 2 + 1);
+    assert!(off > 0.0 && off <= limit, "{off:e}");
+    assert!(err <= 10.0 * off * exact.amax(), "{err:e}");
+    let (mu, mu0) = (analyse(&mirrored), analyse(&exact));
+    assert!((mu.max_floquet_modulus - mu0.max_floquet_modulus).abs() < 1e-6);
+    assert!((mu.in_plane_modulus - mu0.in_plane_modulus).abs() < 1e-6);
+    let (rw, rwd) = flapopt::integrate::periodic::rest(&m);
+    let (_, off, n) = cycle((&rw, &rwd), Some(limit));
+    let (_, _, n0) = cycle((&rw, &rwd), None);
+    assert_eq!((off, n), (0.0, n0));
+}
+
 #[test]
 fn linear_multipliers_match_the_trapezoidal_and_continuous_values() {
     let mut p = benchmark(ThoraxModel::Rigid);
@@ -272,8 +323,9 @@ fn rigid_benchmark_is_stable_with_a_neutral_in_plane_pair() {
 /// Issue 8's iteration target: the default (cold) search of the benchmark
 /// takes at most 2 Newton iterations per Newmark step on average, and it
 /// builds two monodromies (one to steer, one on the orbit for its
-/// stability; README *Speed*): 6 780 iterations over 3 600 steps and 938
-/// Jacobians when measured.
+/// stability, whose second half reflects its first; README *Speed*): 6 780
+/// iterations over 3 600 steps and 737 Jacobians when measured (938 with
+/// both monodromies built step by step).
 #[test]
 fn cold_benchmark_takes_at_most_two_newton_iterations_per_step() {
     let r = run(&benchmark(ThoraxModel::Compliant));
@@ -282,9 +334,11 @@ fn cold_benchmark_takes_at_most_two_newton_iterations_per_step() {
     let per_step = s.newton_iterations as f64 / s.steps as f64;
     eprintln!("{s:?}: {per_step:.3} iterations per step");
     assert!(per_step <= 2.0, "{per_step}");
-    // Two monodromy cycles of 401 tangents each, plus the few step matrices
-    // the other cycles rebuild.
-    assert!((802..1100).contains(&s.jacobians), "{}", s.jacobians);
+    // A steering monodromy cycle of 401 tangents and the orbit's own of 200
+    // (its second half mirrored), plus the few step matrices the other
+    // cycles rebuild.
+    assert!((601..900).contains(&s.jacobians), "{}", s.jacobians);
+    assert!(r.stability.monodromy_offset <= flapopt::integrate::periodic::FLOQUET_OFFSET);
 }
 
 #[test]

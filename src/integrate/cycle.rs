@@ -15,11 +15,24 @@
 //! consistent acceleration). This is the exact derivative of the discrete
 //! cycle map (up to the Newton tolerance of each step); the rigid thorax's
 //! prescribed φ_w has zero tangent.
+//!
+//! Half-period symmetry ([`Options::mirror`]): where the equations have one
+//! ([`Dynamics::half_period_reflection`], R), the partial derivatives at a
+//! state of the second half are R ∂f R of those at the reflected state half
+//! a period earlier, exactly when the two states are each other's mirror
+//! images, as on a symmetric periodic orbit. A second-half step whose
+//! converged (w, ẇ) is within the given distance of the reflected
+//! first-half state (scaled ∞-norm as X, rates / 2πf; its ẅ follows from
+//! them) takes those instead of building its own; the largest such
+//! distance is [`Marched::mirror_offset`], the monodromy's departure from
+//! the exact derivative being of that order (docs/numerics.md,
+//! *Half-period symmetry*).
 
-use super::newmark::{Carry, Jacobian, Newmark, State, Step, StepError};
+use super::newmark::{Carry, Jacobian, Newmark, State, StepError};
+use super::periodic::Scale;
 use super::record::{Stats, TimeSeries};
 use super::dynamics::Dynamics;
-use crate::physics::model::Model;
+use crate::physics::model::{Model, Tangent};
 use crate::physics::{dof, DofVec, NDOF};
 
 /// The state dimension 2·NDOF of the cycle map.
@@ -68,6 +81,11 @@ pub struct Options<'a> {
     /// Only with these does a step's first Newton iteration use the previous
     /// step's contraction estimate ([`super::newmark::Carry::eta`]).
     pub matrices: &'a [Jacobian],
+    /// With sensitivities, how far (scaled ∞-norm of (w, ẇ)) from the
+    /// reflected first-half state a second-half step may be to take its
+    /// partial derivatives (module docs); `None` builds every step's own
+    /// (the exact derivative).
+    pub mirror: Option<f64>,
 }
 
 impl Options<'_> {
@@ -97,9 +115,13 @@ pub struct Marched {
     /// The step sensitivities L_k = ∂ẅ_k/∂(w_p, ẇ_p) = −S⁻¹ (∂f/∂w, ∂f/∂ẇ)
     /// at t = 0, Δt, …, T (empty without sensitivities).
     pub local: Vec<Sens>,
-    /// The exact step matrices S_k at t = 0, Δt, …, T, factorised (empty
+    /// The step matrices S_k at t = 0, Δt, …, T, factorised (empty
     /// without sensitivities; the tangent propagation builds them anyway).
     pub matrices: Vec<Jacobian>,
+    /// The largest distance between a second-half state and the reflected
+    /// first-half state whose partial derivatives it took ([`Options::mirror`];
+    /// 0 when none did: the monodromy is then the exact derivative).
+    pub mirror_offset: f64,
 }
 
 impl Marched {
@@ -199,13 +221,11 @@ impl Tangents {
     fn advance(
         &mut self,
         model: &impl Dynamics,
-        step: &Step,
-        jac: &Option<Jacobian>,
+        t: &Tangent,
+        jac: &Jacobian,
         (wp, vp): (Sens, Sens),
         (c_q, c_v): (f64, f64),
     ) -> Option<Sens> {
-        let t = step.tangent.as_ref()?;
-        let jac = jac.as_ref()?;
         let mut f = Sens::zeros();
         f.fixed_columns_mut::<NDOF>(0).copy_from(&-t.f_w);
         f.fixed_columns_mut::<NDOF>(NDOF).copy_from(&-t.f_wd);
@@ -228,6 +248,82 @@ impl Tangents {
         m.fixed_rows_mut::<NDOF>(NDOF).copy_from(&self.wd);
         m
     }
+}
+
+/// The partial derivatives a sensitivity cycle takes at each converged state:
+/// its own, or (half-period symmetry, [`Options::mirror`]) those of the
+/// reflected state half a period earlier.
+struct Partials {
+    /// The reflection signs and the distance to use them within.
+    mirror: Option<(DofVec, f64)>,
+    scale: Scale,
+    half: usize,
+    /// The first half's states and partial derivatives, t = 0, …, T/2.
+    first: Vec<(State, Tangent)>,
+    offset: f64,
+}
+
+impl Partials {
+    fn new(model: &impl Dynamics, steps: usize, mirror: Option<f64>) -> Partials {
+        let r = model.half_period_reflection().filter(|_| steps.is_multiple_of(2));
+        let mirror = r.zip(mirror);
+        Partials {
+            mirror,
+            scale: Scale::of(model),
+            half: steps / 2,
+            first: Vec::with_capacity(if mirror.is_some() { steps / 2 + 1 } else { 0 }),
+            offset: 0.0,
+        }
+    }
+
+    /// The scaled distance of state s from the mirror image of p.
+    fn distance(&self, r: &DofVec, s: &State, p: &State) -> f64 {
+        let sc = &self.scale;
+        (0..NDOF)
+            .map(|i| {
+                let f = sc.factor(i);
+                let a = (s.w[i] - r[i] * p.w[i]) / f;
+                let b = (s.wd[i] - r[i] * p.wd[i]) / (f * sc.rate);
+                a.abs().max(b.abs())
+            })
+            .fold(0.0, |m: f64, v| if v > m || v.is_nan() { v } else { m })
+    }
+
+    /// The partial derivatives at the converged state of instant k.
+    fn at(&mut self, model: &impl Dynamics, k: usize, s: &State, stats: &mut Stats) -> Tangent {
+        let Some((r, limit)) = self.mirror else {
+            return own(model, s, stats);
+        };
+        if k < self.half {
+            let t = own(model, s, stats);
+            self.first.push((*s, t));
+            return t;
+        }
+        let (p, t) = self.first[k - self.half];
+        let d = self.distance(&r, s, &p);
+        let tangent = if d <= limit {
+            self.offset = self.offset.max(d);
+            let rr = r * r.transpose();
+            Tangent {
+                f_w: t.f_w.component_mul(&rr),
+                f_wd: t.f_wd.component_mul(&rr),
+                f_wdd: t.f_wdd.component_mul(&rr),
+            }
+        } else {
+            own(model, s, stats)
+        };
+        if k == self.half {
+            // The partner of instant T.
+            self.first.push((*s, tangent));
+        }
+        tangent
+    }
+}
+
+/// The partial derivatives built at the state.
+fn own(model: &impl Dynamics, s: &State, stats: &mut Stats) -> Tangent {
+    stats.jacobians += 1;
+    model.tangent(&s.w, &s.wd, &s.wdd)
 }
 
 /// March one cycle from (w0, ẇ0) as `opts` says.
@@ -263,22 +359,34 @@ pub fn march(
             (w0, wd0),
             &guess(0, (w0, wd0), (0.0, 0.0)).unwrap_or_else(DofVec::zeros),
             &mut j0,
-            sensitivity,
             stats,
         )
         .map_err(err(0))?;
+    let mut partials = Partials::new(model, steps, opts.mirror);
     let mut tan = sensitivity.then(|| Tangents::start(model));
     let mut local = Vec::with_capacity(if sensitivity { steps + 1 } else { 0 });
     let mut matrices = Vec::with_capacity(local.capacity());
-    if let Some(tg) = tan.as_mut() {
-        let (w, wd) = (tg.w, tg.wd);
-        local.push(
-            tg.advance(model, &first, &j0.jac, (w, wd), (0.0, 0.0))
-                .ok_or(singular(0))?,
-        );
-        matrices.extend(j0.jac);
-    }
-    let mut s = first.state;
+    // With sensitivities, S at the converged state of instant k from its
+    // partial derivatives: the tangent step, and the next step's first
+    // Newton matrix. The start's tangent is δX(0) itself (δw = δw_p).
+    let mut propagate = |k: usize, st: &State, carry: &mut Carry, stats: &mut Stats| {
+        let Some(tg) = tan.as_mut() else {
+            return Ok(());
+        };
+        let (explicit, c) = if k == 0 {
+            ((tg.w, tg.wd), (0.0, 0.0))
+        } else {
+            (nm.predict(&tg.w, &tg.wd, &tg.wdd), nm.coefficients())
+        };
+        let t = partials.at(model, k, st, stats);
+        let jac = nm.matrix_of(model, &t, c, stats);
+        local.push(tg.advance(model, &t, &jac, explicit, c).ok_or(singular(k))?);
+        matrices.push(jac.clone());
+        carry.jac = Some(jac);
+        Ok(())
+    };
+    propagate(0, &first, &mut j0, stats)?;
+    let mut s = first;
     let mut states = Vec::with_capacity(steps);
     let mut carry = Carry::default();
     let mut prev = None;
@@ -299,7 +407,7 @@ pub fn march(
             // earlier cycle at the same instants.
             None => carry.eta = None,
         }
-        let st = match nm.step(model, &s, &g, &mut carry, sensitivity, stats) {
+        let st = match nm.step(model, &s, &g, &mut carry, stats) {
             Ok(st) => st,
             // Newton diverged from its start: once more from the other
             // start (the extrapolation, or ẅ of the last step) with a
@@ -307,28 +415,22 @@ pub fn march(
             Err(first) => {
                 carry = Carry::default();
                 let other = if g == plain { s.wdd } else { plain };
-                nm.step(model, &s, &other, &mut carry, sensitivity, stats)
+                nm.step(model, &s, &other, &mut carry, stats)
                     .map_err(|_| CycleError { step: k, error: first })?
             }
         };
-        if let Some(tg) = tan.as_mut() {
-            let explicit = nm.predict(&tg.w, &tg.wd, &tg.wdd);
-            local.push(
-                tg.advance(model, &st, &carry.jac, explicit, nm.coefficients())
-                    .ok_or(singular(k))?,
-            );
-            matrices.extend(carry.jac.clone());
-        }
+        propagate(k, &st, &mut carry, stats)?;
         prev = Some(s.wdd);
-        states.push(st.state);
-        s = st.state;
+        states.push(st);
+        s = st;
     }
     Ok(Marched {
-        start: first.state,
+        start: first,
         end: s,
         states,
         monodromy: tan.map(|t| t.monodromy()),
         local,
         matrices,
+        mirror_offset: partials.offset,
     })
 }

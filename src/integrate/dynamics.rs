@@ -31,6 +31,14 @@ pub trait Dynamics {
     }
     /// Overwrite the prescribed coordinates with their values at `d`.
     fn prescribe(&self, _d: &Self::Input, _w: &mut DofVec, _wd: &mut DofVec, _wdd: &mut DofVec) {}
+    /// A half-period symmetry, when the equations have one: signs r
+    /// (±1, R = diag r) with f(Rw, Rẇ, Rẅ; t + T/2) = R f(w, ẇ, ẅ; t) for
+    /// all states and times, so the partial derivatives at (Rw, Rẇ, Rẅ) are
+    /// R ∂f R. A cycle's second half then repeats the first reflected, up
+    /// to how far its states are from the reflected ones ([`super::cycle`]).
+    fn half_period_reflection(&self) -> Option<DofVec> {
+        None
+    }
     /// The period T of the input.
     fn period(&self) -> f64;
     /// The length that divides the in-plane coordinate u in scaled norms.
@@ -58,6 +66,18 @@ impl Dynamics for Model {
     }
     fn prescribe(&self, d: &Driver, w: &mut DofVec, wd: &mut DofVec, wdd: &mut DofVec) {
         Model::prescribe(self, d, w, wd, wdd)
+    }
+    /// The mirror image in the vertical plane of the span and the
+    /// flapping axis (Z → −Z, MODEL.md §1): R_φ(φ_w), R_α(α), T(η), B(ζ)
+    /// turn into their inverses and (1 + u/R)x0 stays, so φ_w, α, η, ζ
+    /// change sign and u does not; the energies are even, e_n and the
+    /// signed quantities V, Ω, A, Ω̇ of §4 change sign with it (U and the
+    /// lift do not), and every driver waveform is odd over half a period,
+    /// φ(t + T/2) = −φ(t) ([`crate::physics::drive`]); a held driver is 0.
+    fn half_period_reflection(&self) -> Option<DofVec> {
+        let mut r = DofVec::repeat(-1.0);
+        r[crate::physics::dof::U] = 1.0;
+        Some(r)
     }
     fn period(&self) -> f64 {
         self.drive.period()

@@ -34,8 +34,9 @@ pub struct Stability {
     /// All multipliers as (re, im), by decreasing modulus.
     pub multipliers: Vec<[f64; 2]>,
     /// How far (scaled ∞-norm) from the periodic state the cycle whose
-    /// monodromy gave these multipliers began (0: the orbit's own cycle;
-    /// at most `integrate::periodic::FLOQUET_OFFSET`).
+    /// monodromy gave these multipliers began (0: the orbit's own cycle),
+    /// plus that cycle's mirror offset (`integrate::cycle::Marched::
+    /// mirror_offset`); at most `integrate::periodic::FLOQUET_OFFSET`.
     pub monodromy_offset: f64,
 }
 

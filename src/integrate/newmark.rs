@@ -7,14 +7,14 @@
 //!
 //! S = ∂f/∂ẅ + γΔt ∂f/∂ẇ + βΔt² ∂f/∂w
 //!
-//! from [`Dynamics::tangent`] or, where no sensitivities are wanted,
-//! [`Dynamics::step_matrix`] (for the wing, dual numbers through the residual; no finite
-//! differences). S is LU-factorised and reused over steps while Newton
-//! contracts quickly (modified Newton): it is rebuilt at the current iterate
-//! when the correction grows, at the next iterate when it contracts by less
-//! than [`REFRESH_RATIO`]. With sensitivities requested ([`Newmark::step`]'s
-//! `tangent`), S is rebuilt at every converged step, where the tangent
-//! propagation needs it anyway, and the next step's Newton starts with it.
+//! from [`Dynamics::step_matrix`] (for the wing, dual numbers through the
+//! residual; no finite differences). S is LU-factorised and reused over
+//! steps while Newton contracts quickly (modified Newton): it is rebuilt at
+//! the current iterate when the correction grows, at the next iterate when
+//! it contracts by less than [`REFRESH_RATIO`]. A cycle that propagates
+//! tangents ([`super::cycle`]) forms S at every converged step from the
+//! partial derivatives it needs anyway ([`Newmark::matrix_of`]) and hands
+//! it to the next step's Newton iteration.
 //! The Newton start is the caller's: a damped extrapolation of ẅ
 //! ([`PREDICTOR_SLOPE`]) or an earlier cycle's ẅ at the same instant
 //! ([`super::cycle`]).
@@ -116,14 +116,6 @@ pub enum StepError {
     },
 }
 
-/// A completed step: the new state.
-#[derive(Clone, Copy, Debug)]
-pub struct Step {
-    pub state: State,
-    /// The partial derivatives of f at the new state, when requested.
-    pub tangent: Option<Tangent>,
-}
-
 impl Newmark {
     /// Average acceleration with `steps` per period `period`.
     pub fn new(period: f64, steps: usize, accel_scale: f64, u_scale: f64) -> Newmark {
@@ -175,30 +167,31 @@ impl Newmark {
             .fold(0.0, |m: f64, v| if v > m || v.is_nan() { v } else { m })
     }
 
-    /// The exact step matrix S = ∂f/∂ẅ + c_v ∂f/∂ẇ + c_q ∂f/∂w at (w, ẇ, ẅ),
-    /// with the partial derivatives when `tangent` (a prescribed coordinate,
-    /// the rigid thorax's φ_w: its row and column pinned). Without them S
-    /// comes from the cheaper [`Dynamics::step_matrix`].
+    /// The exact step matrix S = ∂f/∂ẅ + c_v ∂f/∂ẇ + c_q ∂f/∂w at (w, ẇ, ẅ)
+    /// from [`Dynamics::step_matrix`], factorised.
     fn jacobian(
         &self,
         model: &impl Dynamics,
-        (w, wd, wdd): (&DofVec, &DofVec, &DofVec),
-        (c_q, c_v): (f64, f64),
-        tangent: bool,
+        x: (&DofVec, &DofVec, &DofVec),
+        c: (f64, f64),
         stats: &mut Stats,
-    ) -> (Jacobian, Option<Tangent>) {
-        let (mut s, t) = if tangent {
-            let t = model.tangent(w, wd, wdd);
-            (t.f_wdd + t.f_wd * c_v + t.f_w * c_q, Some(t))
-        } else {
-            (model.step_matrix((w, wd, wdd), (c_q, c_v)), None)
-        };
+    ) -> Jacobian {
         stats.jacobians += 1;
-        stats.factorizations += 1;
-        if model.pinned() {
-            pin_first(&mut s);
-        }
-        (Jacobian { lu: s.lu() }, t)
+        factorise(model, model.step_matrix(x, c), stats)
+    }
+
+    /// S = ∂f/∂ẅ + c_v ∂f/∂ẇ + c_q ∂f/∂w from given partial derivatives
+    /// (coefficients c, [`Newmark::coefficients`]; (0, 0) at the cycle
+    /// start), factorised: the matrix of the tangent propagation
+    /// ([`super::cycle`]), which also starts the next step's Newton iteration.
+    pub fn matrix_of(
+        &self,
+        model: &impl Dynamics,
+        t: &Tangent,
+        (c_q, c_v): (f64, f64),
+        stats: &mut Stats,
+    ) -> Jacobian {
+        factorise(model, t.f_wdd + t.f_wd * c_v + t.f_w * c_q, stats)
     }
 
     /// Solve f(w, ẇ, ẅ) = 0 for ẅ with w = wp + c_q ẅ, ẇ = vp + c_v ẅ,
@@ -207,8 +200,7 @@ impl Newmark {
     /// contracts by at least [`REFRESH_RATIO`] per iteration, and rebuilt
     /// otherwise: at the current iterate, before stepping, when the
     /// correction grows; at the next iterate when it merely contracts slowly.
-    /// With `sensitivity`, S and the tangent are rebuilt at the converged
-    /// state and the tangent returned.
+    /// `carry.jac` is left holding the matrix last used.
     #[allow(clippy::too_many_arguments)]
     fn solve(
         &self,
@@ -218,9 +210,8 @@ impl Newmark {
         c: (f64, f64),
         guess: &DofVec,
         carry: &mut Carry,
-        sensitivity: bool,
         stats: &mut Stats,
-    ) -> Result<Step, StepError> {
+    ) -> Result<State, StepError> {
         let d = &model.input(t);
         // The first iteration's η: the previous step's, raised to 0.8.
         let first_eta = carry.eta.map(|e| e.max(f64::EPSILON).powf(0.8));
@@ -248,7 +239,7 @@ impl Newmark {
                 Some(j) => j,
                 None => {
                     (fresh, same) = (true, false);
-                    self.jacobian(model, here, c, false, stats).0
+                    self.jacobian(model, here, c, stats)
                 }
             };
             let singular = StepError::NonFinite { coordinate: None };
@@ -260,7 +251,7 @@ impl Newmark {
             // step is taken: a diverging step would move the iterate far
             // away, where the rebuilt matrix would then be formed.
             if !fresh && (corr > prev || !corr.is_finite()) {
-                j = self.jacobian(model, here, c, false, stats).0;
+                j = self.jacobian(model, here, c, stats);
                 delta = j.solve(&(-r)).ok_or(singular)?;
                 corr = self.scaled_norm(&delta);
                 (fresh, same) = (true, false);
@@ -290,18 +281,8 @@ impl Newmark {
                 // evaluated at the accepted state
                 // ([`super::record::TimeSeries::push`]).
                 let (w, wd, wdd) = at(&(a + delta));
-                let tangent = if sensitivity {
-                    let (j, t) = self.jacobian(model, (&w, &wd, &wdd), c, true, stats);
-                    carry.jac = Some(j);
-                    t
-                } else {
-                    carry.jac = Some(j);
-                    None
-                };
-                return Ok(Step {
-                    state: State { t, w, wd, wdd },
-                    tangent,
-                });
+                carry.jac = Some(j);
+                return Ok(State { t, w, wd, wdd });
             }
             if it == self.max_iterations {
                 return Err(StepError::NoConvergence {
@@ -330,19 +311,9 @@ impl Newmark {
         (w, wd): (&DofVec, &DofVec),
         guess: &DofVec,
         carry: &mut Carry,
-        sensitivity: bool,
         stats: &mut Stats,
-    ) -> Result<Step, StepError> {
-        self.solve(
-            model,
-            t,
-            (w, wd),
-            (0.0, 0.0),
-            guess,
-            carry,
-            sensitivity,
-            stats,
-        )
+    ) -> Result<State, StepError> {
+        self.solve(model, t, (w, wd), (0.0, 0.0), guess, carry, stats)
     }
 
     /// The coefficients (c_q, c_v) = (βΔt², γΔt) of ẅ₊ in w₊ and ẇ₊.
@@ -380,17 +351,14 @@ impl Newmark {
 
     /// One step from `s`, Newton starting from `guess` (e.g.
     /// [`Newmark::extrapolate`]); the reused step matrix is `carry.jac`.
-    /// With `sensitivity` the step's [`Tangent`] at the new state is
-    /// returned and `carry.jac` holds S there.
     pub fn step(
         &self,
         model: &impl Dynamics,
         s: &State,
         guess: &DofVec,
         carry: &mut Carry,
-        sensitivity: bool,
         stats: &mut Stats,
-    ) -> Result<Step, StepError> {
+    ) -> Result<State, StepError> {
         let (wp, vp) = self.predict(&s.w, &s.wd, &s.wdd);
         let st = self.solve(
             model,
@@ -399,12 +367,20 @@ impl Newmark {
             self.coefficients(),
             guess,
             carry,
-            sensitivity,
             stats,
         )?;
         stats.steps += 1;
         Ok(st)
     }
+}
+
+/// LU-factorise a step matrix (a prescribed φ_w's row and column pinned).
+fn factorise(model: &impl Dynamics, mut s: DofMat, stats: &mut Stats) -> Jacobian {
+    stats.factorizations += 1;
+    if model.pinned() {
+        pin_first(&mut s);
+    }
+    Jacobian { lu: s.lu() }
 }
 
 /// Replace row and column 0 by the identity (φ_w prescribed).

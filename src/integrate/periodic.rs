@@ -38,7 +38,9 @@
 //!   to [`PREDICTOR_TOL`]; the cycle expected
 //!   to converge is solved to full accuracy and run with its monodromy
 //!   unless the last one was built within [`FLOQUET_OFFSET`] of it, so the
-//!   reported stability is that of the converged orbit to that distance.
+//!   reported stability is that of the converged orbit to that distance; a
+//!   cycle on a symmetric orbit takes its second half's partial derivatives
+//!   from its first half mirrored ([`MIRROR_LIMIT`]).
 //!   When Newton stalls the search falls back to Anderson mixing from the
 //!   best state reached.
 //! - `anderson`: Anderson mixing of the cycle-start states ([`super::anderson`]).
@@ -120,6 +122,15 @@ pub const SINGULAR_CUTOFF: f64 = 1e-12;
 /// began this close (scaled ∞-norm) to the periodic state (the multipliers
 /// move by O(distance)); farther, the orbit's own cycle is run with it.
 pub const FLOQUET_OFFSET: f64 = 1e-4;
+/// How far (scaled ∞-norm) a sensitivity cycle's second-half state may be
+/// from the mirror image of the first-half state half a period earlier to
+/// take its reflected partial derivatives ([`super::cycle::Options::mirror`]):
+/// a hundredth of [`FLOQUET_OFFSET`], to which the cycle's mirror offset
+/// counts. Only a cycle on a symmetric orbit, converged to about the
+/// tolerance, comes this close, so the steering cycles keep their exact
+/// monodromies and the search its path (docs/numerics.md, *Half-period
+/// symmetry*).
+pub const MIRROR_LIMIT: f64 = 1e-6;
 /// The secant updates are made only from states with a mismatch below
 /// this (scaled ∞-norm), where the cycle map is nearly linear over a step;
 /// farther out (e.g. the beetle's O(1) mismatches) a secant through a long
@@ -239,8 +250,9 @@ struct Search<'a, M> {
     /// The step matrices of the last cycle marched with tangents (each
     /// step's first Newton matrix in later cycles, [`Options::matrices`]).
     matrices: Vec<Jacobian>,
-    /// The last exact monodromy and the scaled start it was built from.
-    exact: Option<(Monodromy, DVector<f64>)>,
+    /// The last monodromy, the scaled start it was built from and its
+    /// [`Marched::mirror_offset`].
+    exact: Option<(Monodromy, DVector<f64>, f64)>,
     /// Whether the shooting (not the predictor or the fallback) is running.
     shooting: bool,
 }
@@ -309,6 +321,7 @@ impl<M: Dynamics> Search<'_, M> {
             reference: self.reference.as_ref(),
             local: &self.local,
             matrices: &self.matrices,
+            mirror: Some(MIRROR_LIMIT),
         };
         let c = march(
             self.model,
@@ -320,7 +333,7 @@ impl<M: Dynamics> Search<'_, M> {
         )
         .map_err(|error| PeriodicError::Step { cycle, error })?;
         if let Some(m) = c.monodromy {
-            self.exact = Some((m, self.scale.pack(&w0, &wd0)));
+            self.exact = Some((m, self.scale.pack(&w0, &wd0), c.mirror_offset));
         }
         if self.shooting {
             self.reference = Some(c.clone());
@@ -348,7 +361,7 @@ impl<M: Dynamics> Search<'_, M> {
         let monodromy = self
             .exact
             .take()
-            .map(|(m, x)| (m, (&x - &e.x).amax()))
+            .map(|(m, x, mirror)| (m, (&x - &e.x).amax() + mirror))
             .filter(|(_, d)| *d <= FLOQUET_OFFSET);
         Periodic {
             cycle: e.cycle,
@@ -359,12 +372,12 @@ impl<M: Dynamics> Search<'_, M> {
         }
     }
 
-    /// Whether the last exact monodromy was built within [`FLOQUET_OFFSET`]
-    /// of scaled x.
+    /// Whether the last monodromy was built within [`FLOQUET_OFFSET`] of
+    /// scaled x (its start's distance plus its mirror offset).
     fn exact_near(&self, x: &DVector<f64>) -> bool {
         self.exact
             .as_ref()
-            .is_some_and(|(_, at)| (at - x).amax() <= FLOQUET_OFFSET)
+            .is_some_and(|(_, at, mirror)| (at - x).amax() + mirror <= FLOQUET_OFFSET)
     }
 
     /// Newton shooting from x; `Ok(Err(x))` hands the best state reached to
@@ -394,7 +407,7 @@ impl<M: Dynamics> Search<'_, M> {
             }
             adopt = false;
             if best.residual <= self.set.tol {
-                let floquet = best.cycle.monodromy.is_some() || self.exact_near(&best.x);
+                let floquet = self.exact_near(&best.x);
                 if !floquet || !best.full {
                     // Converged on a steering cycle, or far from the last
                     // monodromy: the orbit at full accuracy and its
