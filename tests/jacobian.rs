@@ -134,6 +134,7 @@ fn the_equations_are_mirror_symmetric_over_half_a_period() {
         let r = m.half_period_reflection().expect("the wing is symmetric");
         let rr = r * r.transpose();
         let half = 0.5 * m.drive.period();
+        let (mut worst_f, mut worst_t) = (0.0f64, 0.0f64);
         for _ in 0..5 {
             let (mut w, mut wd, mut wdd) = g.state();
             let t = 0.5 * (g.next() + 1.0) * half;
@@ -153,19 +154,22 @@ fn the_equations_are_mirror_symmetric_over_half_a_period() {
             let f2 = m.forces(&d2, &rw, &rwd, &rwdd).residual;
             let err = (f2 - r.component_mul(&f)).amax();
             assert!(
-                err <= 1e-9 * f.amax(),
+                err <= 1e-14 * f.amax(),
                 "{thorax:?} {waveform:?}: {err:e} of {:e}",
                 f.amax()
             );
+            worst_f = worst_f.max(err / f.amax());
             let (a, b) = (m.tangent(&w, &wd, &wdd), m.tangent(&rw, &rwd, &rwdd));
             for (x, y) in [(a.f_w, b.f_w), (a.f_wd, b.f_wd), (a.f_wdd, b.f_wdd)] {
                 let err = (y - x.component_mul(&rr)).amax();
                 assert!(
-                    err <= 1e-9 * x.amax(),
+                    err <= 1e-14 * x.amax(),
                     "{thorax:?}: {err:e} of {:e}",
                     x.amax()
                 );
+                worst_t = worst_t.max(err / x.amax());
             }
         }
+        eprintln!("{thorax:?} {waveform:?}: f {worst_f:.1e}, ∂f {worst_t:.1e} (relative)");
     }
 }
