@@ -33,7 +33,7 @@ use super::periodic::Scale;
 use super::record::{Stats, TimeSeries};
 use super::dynamics::Dynamics;
 use crate::physics::model::{Model, Tangent};
-use crate::physics::{dof, DofVec, NDOF};
+use crate::physics::{dof, DofMat, DofVec, NDOF};
 
 /// The state dimension 2·NDOF of the cycle map.
 pub const NX: usize = 2 * NDOF;
@@ -254,8 +254,9 @@ impl Tangents {
 /// its own, or (half-period symmetry, [`Options::mirror`]) those of the
 /// reflected state half a period earlier.
 struct Partials {
-    /// The reflection signs and the distance to use them within.
-    mirror: Option<(DofVec, f64)>,
+    /// The reflection signs r, the signs r_i r_j of R ∂f R and the
+    /// distance to use them within.
+    mirror: Option<(DofVec, DofMat, f64)>,
     scale: Scale,
     half: usize,
     /// The first half's states and partial derivatives, t = 0, …, T/2.
@@ -266,7 +267,7 @@ struct Partials {
 impl Partials {
     fn new(model: &impl Dynamics, steps: usize, mirror: Option<f64>) -> Partials {
         let r = model.half_period_reflection().filter(|_| steps.is_multiple_of(2));
-        let mirror = r.zip(mirror);
+        let mirror = r.zip(mirror).map(|(r, limit)| (r, r * r.transpose(), limit));
         Partials {
             mirror,
             scale: Scale::of(model),
@@ -291,7 +292,7 @@ impl Partials {
 
     /// The partial derivatives at the converged state of instant k.
     fn at(&mut self, model: &impl Dynamics, k: usize, s: &State, stats: &mut Stats) -> Tangent {
-        let Some((r, limit)) = self.mirror else {
+        let Some((r, rr, limit)) = self.mirror else {
             return own(model, s, stats);
         };
         if k < self.half {
@@ -303,7 +304,6 @@ impl Partials {
         let d = self.distance(&r, s, &p);
         let tangent = if d <= limit {
             self.offset = self.offset.max(d);
-            let rr = r * r.transpose();
             Tangent {
                 f_w: t.f_w.component_mul(&rr),
                 f_wd: t.f_wd.component_mul(&rr),
