@@ -323,8 +323,9 @@ fn rigid_benchmark_is_stable_with_a_neutral_in_plane_pair() {
 /// Issue 8's iteration target: the default (cold) search of the benchmark
 /// takes at most 2 Newton iterations per Newmark step on average, and it
 /// builds two monodromies (one to steer, one on the orbit for its
-/// stability; README *Speed*): 6 780 iterations over 3 600 steps and 938
-/// Jacobians when measured.
+/// stability, whose second half reflects its first; README *Speed*): 6 780
+/// iterations over 3 600 steps and 737 Jacobians when measured (938 with
+/// both monodromies built step by step).
 #[test]
 fn cold_benchmark_takes_at_most_two_newton_iterations_per_step() {
     let r = run(&benchmark(ThoraxModel::Compliant));
@@ -333,9 +334,10 @@ fn cold_benchmark_takes_at_most_two_newton_iterations_per_step() {
     let per_step = s.newton_iterations as f64 / s.steps as f64;
     eprintln!("{s:?}: {per_step:.3} iterations per step");
     assert!(per_step <= 2.0, "{per_step}");
-    // Two monodromy cycles of 401 tangents each, plus the few step matrices
-    // the other cycles rebuild.
-    assert!((802..1100).contains(&s.jacobians), "{}", s.jacobians);
+    // A steering monodromy cycle of 401 tangents and the orbit's own of 200
+    // (its second half mirrored), plus the few step matrices the other
+    // cycles rebuild.
+    assert!((601..900).contains(&s.jacobians), "{}", s.jacobians);
     assert!(r.stability.monodromy_offset <= flapopt::integrate::periodic::FLOQUET_OFFSET);
 }
 

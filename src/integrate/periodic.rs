@@ -38,7 +38,9 @@
 //!   to [`PREDICTOR_TOL`]; the cycle expected
 //!   to converge is solved to full accuracy and run with its monodromy
 //!   unless the last one was built within [`FLOQUET_OFFSET`] of it, so the
-//!   reported stability is that of the converged orbit to that distance.
+//!   reported stability is that of the converged orbit to that distance; a
+//!   cycle on a symmetric orbit takes its second half's partial derivatives
+//!   from its first half mirrored ([`MIRROR_LIMIT`]).
 //!   When Newton stalls the search falls back to Anderson mixing from the
 //!   best state reached.
 //! - `anderson`: Anderson mixing of the cycle-start states ([`super::anderson`]).
@@ -123,14 +125,11 @@ pub const FLOQUET_OFFSET: f64 = 1e-4;
 /// How far (scaled ∞-norm) a sensitivity cycle's second-half state may be
 /// from the mirror image of the first-half state half a period earlier to
 /// take its reflected partial derivatives ([`super::cycle::Options::mirror`]):
-/// a hundredth of [`FLOQUET_OFFSET`], to which a cycle's mirror offset
-/// counts (`Search::exact_near`). Only a cycle on a symmetric orbit,
-/// converged to about the tolerance, comes this close. The search does not
-/// use it yet: measured, it makes the cold benchmark 9 % faster (201 fewer
-/// tangents in the verdict cycle) and leaves every map point's orbit and
-/// failure as it was, but it moves L̄ and P̄ within the tolerance (≤ 5e-9),
-/// which moves the optimizers' paths, so switching it on means
-/// regenerating the studies (docs/numerics.md, *Half-period symmetry*).
+/// a hundredth of [`FLOQUET_OFFSET`], to which the cycle's mirror offset
+/// counts. Only a cycle on a symmetric orbit, converged to about the
+/// tolerance, comes this close, so the steering cycles keep their exact
+/// monodromies and the search its path (docs/numerics.md, *Half-period
+/// symmetry*).
 pub const MIRROR_LIMIT: f64 = 1e-6;
 /// The secant updates are made only from states with a mismatch below
 /// this (scaled ∞-norm), where the cycle map is nearly linear over a step;
@@ -322,9 +321,7 @@ impl<M: Dynamics> Search<'_, M> {
             reference: self.reference.as_ref(),
             local: &self.local,
             matrices: &self.matrices,
-            // The search builds every monodromy step by step (see
-            // MIRROR_LIMIT for why the mirrored verdict cycle is not used).
-            mirror: None,
+            mirror: Some(MIRROR_LIMIT),
         };
         let c = march(
             self.model,
