@@ -246,7 +246,27 @@ fn non_negative(field: &str, v: f64) -> Result<(), ParamError> {
     }
 }
 
-fn at_least(field: &str, v: usize, min: usize, max: usize) -> Result<(), ParamError> {
+/// The whole-number fields of `[numerics]` and their allowed ranges: checked
+/// by [`Params::validate`] and quoted by a problem file's type error (e.g.
+/// `strips = 1e3`, a float, or `-5`).
+pub const INTEGER_FIELDS: [(&str, usize, usize); 4] = [
+    ("numerics.strips", 4, 100_000),
+    ("numerics.steps_per_cycle", MIN_STEPS_PER_CYCLE, MAX_STEPS_PER_CYCLE),
+    ("numerics.max_cycles", 1, 1_000_000),
+    ("numerics.quadrature_points", 2, 64),
+];
+
+/// The allowed range of a whole-number field of [`INTEGER_FIELDS`].
+pub fn integer_range(field: &str) -> Option<(usize, usize)> {
+    INTEGER_FIELDS
+        .iter()
+        .find(|(name, ..)| *name == field)
+        .map(|&(_, min, max)| (min, max))
+}
+
+/// `v` lies in the range [`INTEGER_FIELDS`] gives `field`.
+fn in_range(field: &str, v: usize) -> Result<(), ParamError> {
+    let (min, max) = integer_range(field).unwrap_or((0, usize::MAX));
     if (min..=max).contains(&v) {
         Ok(())
     } else {
@@ -355,7 +375,7 @@ impl Params {
         non_negative("air.density_kg_m3", self.air.density_kg_m3)?;
         self.check_tip_speed()?;
         let n = &self.numerics;
-        at_least("numerics.strips", n.strips, 4, 100_000)?;
+        in_range("numerics.strips", n.strips)?;
         if !(MIN_STEPS_PER_CYCLE..=MAX_STEPS_PER_CYCLE).contains(&n.steps_per_cycle) {
             return Err(ParamError::new(
                 "numerics.steps_per_cycle",
@@ -368,8 +388,8 @@ impl Params {
                 ),
             ));
         }
-        at_least("numerics.max_cycles", n.max_cycles, 1, 1_000_000)?;
-        at_least("numerics.quadrature_points", n.quadrature_points, 2, 64)?;
+        in_range("numerics.max_cycles", n.max_cycles)?;
+        in_range("numerics.quadrature_points", n.quadrature_points)?;
         if !(n.periodic_tol.is_finite() && n.periodic_tol > 0.0 && n.periodic_tol < 1.0) {
             return Err(ParamError::new(
                 "numerics.periodic_tol",

@@ -386,14 +386,19 @@ fn typed<T: DeserializeOwned>(value: Value, prefix: &str, origin: &str) -> Resul
             .into_iter()
             .filter(|s| !s.is_empty())
             .collect();
+        let field = path.join(".");
+        let mut message = one_line(e.message());
+        if let Some((min, max)) = crate::params::integer_range(&field) {
+            message.push_str(&format!("; must be an integer in [{min}, {max}]"));
+        }
         ProblemError::Schema {
             origin: origin.to_string(),
             location: if path.is_empty() {
                 String::new()
             } else {
-                format!("{}: ", path.join("."))
+                format!("{field}: ")
             },
-            message: one_line(e.message()),
+            message,
         }
     })
 }
@@ -505,6 +510,13 @@ mod tests {
                 "optimize.variables: unknown variant `k_x`",
             ),
             ("optimize.budget.x=1", "`optimize.budget` is not a table"),
+            // A whole-number field's type error quotes its range.
+            (
+                "numerics.strips=1e3",
+                "numerics.strips: invalid type: floating point `1000.0`, expected usize; \
+                 must be an integer in [4, 100000]",
+            ),
+            ("numerics.max_cycles=-5", "must be an integer in [1, 1000000]"),
         ] {
             let e = default_with(&[set]).unwrap_err().to_string();
             assert!(e.contains(needle), "{set}: {e}");
