@@ -250,9 +250,15 @@ fn driver_limits_are_constraints() {
         .iter()
         .map(|c| c["kind"].as_str().unwrap())
         .collect();
+    // The lift, the two driver limits, then the file's `require_stable`.
     assert_eq!(
         kinds,
-        ["min_lift_n", "max_driver_torque_nm", "max_driver_power_w"]
+        [
+            "min_lift_n",
+            "max_driver_torque_nm",
+            "max_driver_power_w",
+            "max_floquet_modulus"
+        ]
     );
     // No wing flaps on a nano-newton-metre: nothing is feasible, and the
     // reported g values are 1 − peak/limit of the vehicle's own peaks.
