@@ -28,7 +28,7 @@
 //! the exact derivative being of that order (docs/numerics.md,
 //! *Half-period symmetry*).
 
-use super::newmark::{Carry, Jacobian, Newmark, State, StepError};
+use super::newmark::{nan_max, Carry, Jacobian, Newmark, State, StepError};
 use super::periodic::Scale;
 use super::record::{Stats, TimeSeries};
 use super::dynamics::Dynamics;
@@ -287,7 +287,7 @@ impl Partials {
                 let b = (s.wd[i] - r[i] * p.wd[i]) / (f * sc.rate);
                 a.abs().max(b.abs())
             })
-            .fold(0.0, |m: f64, v| if v > m || v.is_nan() { v } else { m })
+            .fold(0.0, nan_max)
     }
 
     /// The partial derivatives at the converged state of instant k.
@@ -362,7 +362,9 @@ pub fn march(
             stats,
         )
         .map_err(err(0))?;
-    let mut partials = Partials::new(model, steps, opts.mirror);
+    // Only a cycle with sensitivities takes partial derivatives (and keeps
+    // its first half's for the mirror).
+    let mut partials = Partials::new(model, steps, opts.mirror.filter(|_| sensitivity));
     let mut tan = sensitivity.then(|| Tangents::start(model));
     let mut local = Vec::with_capacity(if sensitivity { steps + 1 } else { 0 });
     let mut matrices = Vec::with_capacity(local.capacity());

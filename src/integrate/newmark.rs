@@ -163,8 +163,7 @@ impl Newmark {
                 }
                 .abs()
             })
-            // NaN-propagating max (f64::max would drop a NaN).
-            .fold(0.0, |m: f64, v| if v > m || v.is_nan() { v } else { m })
+            .fold(0.0, nan_max)
     }
 
     /// The exact step matrix S = ∂f/∂ẅ + c_v ∂f/∂ẇ + c_q ∂f/∂w at (w, ẇ, ẅ)
@@ -371,6 +370,16 @@ impl Newmark {
         )?;
         stats.steps += 1;
         Ok(st)
+    }
+}
+
+/// The larger of m and v, or NaN if v is (f64::max would drop a NaN): the
+/// fold of the scaled ∞-norms, so a non-finite state is never "small".
+pub(super) fn nan_max(m: f64, v: f64) -> f64 {
+    if v > m || v.is_nan() {
+        v
+    } else {
+        m
     }
 }
 

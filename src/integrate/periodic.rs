@@ -358,10 +358,12 @@ impl<M: Dynamics> Search<'_, M> {
 
     fn done(&mut self, e: Eval, solver: Acceleration) -> Periodic {
         let start = self.scale.unpack(&e.x);
+        let distance = self.exact_distance(&e.x);
         let monodromy = self
             .exact
             .take()
-            .map(|(m, x, mirror)| (m, (&x - &e.x).amax() + mirror))
+            .zip(distance)
+            .map(|((m, ..), d)| (m, d))
             .filter(|(_, d)| *d <= FLOQUET_OFFSET);
         Periodic {
             cycle: e.cycle,
@@ -372,12 +374,18 @@ impl<M: Dynamics> Search<'_, M> {
         }
     }
 
-    /// Whether the last monodromy was built within [`FLOQUET_OFFSET`] of
-    /// scaled x (its start's distance plus its mirror offset).
-    fn exact_near(&self, x: &DVector<f64>) -> bool {
+    /// How far from scaled x the last monodromy was built: its start's
+    /// distance plus its mirror offset.
+    fn exact_distance(&self, x: &DVector<f64>) -> Option<f64> {
         self.exact
             .as_ref()
-            .is_some_and(|(_, at, mirror)| (at - x).amax() + mirror <= FLOQUET_OFFSET)
+            .map(|(_, at, mirror)| (at - x).amax() + mirror)
+    }
+
+    /// Whether the last monodromy was built within [`FLOQUET_OFFSET`] of
+    /// scaled x.
+    fn exact_near(&self, x: &DVector<f64>) -> bool {
+        self.exact_distance(x).is_some_and(|d| d <= FLOQUET_OFFSET)
     }
 
     /// Newton shooting from x; `Ok(Err(x))` hands the best state reached to
