@@ -379,6 +379,30 @@ fn bad_design_input_is_one_line() {
             vec!["--set".to_string(), "optimize.budget=0".to_string()],
             vec!["optimize.budget = 0"],
         ),
+        // A number that does not parse: clap's error names the range too.
+        (
+            vec!["--budget".to_string(), "1.5".to_string()],
+            vec!["'1.5' for '--budget <N>'", "must be an integer >= 1"],
+        ),
+        (
+            vec!["--seed".to_string(), "-1".to_string()],
+            vec!["'-1' for '--seed <N>'", "[0, 18446744073709551615]"],
+        ),
+        (
+            vec!["--threads".to_string(), "two".to_string()],
+            vec![
+                "'two' for '--threads <N>'",
+                "must be an integer in [1, 1024]",
+            ],
+        ),
+        (
+            vec!["--min-lift".to_string(), "abc".to_string()],
+            vec!["'abc' for '--min-lift <N>'", "a finite number > 0"],
+        ),
+        (
+            vec!["--min-lift".to_string(), "-0.01".to_string()],
+            vec!["--min-lift = -0.01", "> 0"],
+        ),
         (
             vec!["--method".to_string(), "gradient".to_string()],
             vec![

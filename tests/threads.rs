@@ -124,7 +124,7 @@ fn front_records_seed_and_threads_and_bad_thread_counts_are_refused() {
         assert_eq!(run.code, Some(2), "{a:?}: {}", run.stderr);
         assert!(
             run.stderr
-                .contains("--threads 0: must be between 1 and 1024"),
+                .contains("--threads 0: must be an integer in [1, 1024]"),
             "{}",
             run.stderr
         );

@@ -17,7 +17,7 @@ use crate::io::output::create_out_dir;
 pub struct Control {
     /// Worker threads (default: one per core); the results are the same,
     /// bit for bit, on any number.
-    #[arg(long, value_name = "N")]
+    #[arg(long, value_name = "N", value_parser = super::number::<usize>(THREADS_RULE))]
     pub threads: Option<usize>,
     /// Continue the run recorded in --out DIR: reuse every finished
     /// evaluation there and compute only the rest (refused when DIR was run
@@ -29,6 +29,8 @@ pub struct Control {
 
 /// The most worker threads `--threads` accepts.
 const MAX_THREADS: usize = 1024;
+/// What `--threads` accepts, in words.
+const THREADS_RULE: &str = "an integer in [1, 1024]";
 
 /// Exit code of a run stopped by Ctrl-C (128 + SIGINT).
 pub const EXIT_INTERRUPTED: u8 = 130;
@@ -38,7 +40,7 @@ impl Control {
     pub fn threads(&self) -> Result<usize, CliError> {
         match self.threads {
             Some(n) if !(1..=MAX_THREADS).contains(&n) => Err(CliError::Usage(format!(
-                "--threads {n}: must be between 1 and {MAX_THREADS}"
+                "--threads {n}: must be {THREADS_RULE}"
             ))),
             Some(n) => Ok(n),
             None => Ok(rayon::current_num_threads()),
@@ -186,5 +188,10 @@ mod tests {
         assert_eq!(shell_word("a b"), "'a b'");
         assert_eq!(shell_word("it's"), "'it'\\''s'");
         assert_eq!(shell_word(""), "''");
+    }
+
+    #[test]
+    fn the_threads_rule_states_the_checked_range() {
+        assert_eq!(THREADS_RULE, format!("an integer in [1, {MAX_THREADS}]"));
     }
 }

@@ -39,6 +39,16 @@ pub struct Cli {
     pub command: Command,
 }
 
+/// clap's parser for a number whose allowed values are `rule` (checked later
+/// with the other values): text that is no such number gets the rule in its
+/// error too, e.g. "invalid value '1.5' for '--budget <N>': must be an
+/// integer >= 1 (simulations)".
+fn number<T: std::str::FromStr>(
+    rule: &'static str,
+) -> impl Fn(&str) -> Result<T, String> + Clone + Send + Sync + 'static {
+    move |s: &str| s.trim().parse().map_err(|_| format!("must be {rule}"))
+}
+
 #[derive(Debug, Subcommand)]
 pub enum Command {
     /// Simulate one problem to its periodic steady state and report the cycle means.

@@ -9,7 +9,7 @@ use serde_json::json;
 
 use super::control::{interrupted, interruption, Control, RunDir};
 use super::{CliError, Format, ProblemArgs};
-use crate::design::{RunChoice, WingDesign};
+use crate::design::{RunChoice, WingDesign, BUDGET_RULE, SEED_RULE};
 use crate::io::history::HistoryLog;
 use crate::io::journal::Journal;
 use crate::io::opt_report::{optimize_text, write_optimize_outputs, OptimizeReport};
@@ -21,12 +21,16 @@ use crate::simulate::simulate;
 
 use super::progress::Progress;
 
+/// What `--min-lift` allows.
+const MIN_LIFT_RULE: &str = "a finite number > 0 (N)";
+
 #[derive(Debug, Args)]
 pub struct OptimizeArgs {
     #[command(flatten)]
     pub problem: ProblemArgs,
     /// Minimum mean lift L̄ in N; replaces the file's lift constraint.
-    #[arg(long, value_name = "N")]
+    #[arg(long, value_name = "N", allow_negative_numbers = true,
+          value_parser = super::number::<f64>(MIN_LIFT_RULE))]
     pub min_lift: Option<f64>,
     #[command(flatten)]
     pub run: RunArgs,
@@ -41,10 +45,12 @@ pub struct RunArgs {
     #[arg(long, value_enum, value_name = "M")]
     pub method: Option<Method>,
     /// Maximum number of simulations (of each optimisation).
-    #[arg(long, value_name = "N")]
+    #[arg(long, value_name = "N", allow_negative_numbers = true,
+          value_parser = super::number::<usize>(BUDGET_RULE))]
     pub budget: Option<usize>,
     /// Random seed of the stochastic optimizers.
-    #[arg(long, value_name = "N")]
+    #[arg(long, value_name = "N", allow_negative_numbers = true,
+          value_parser = super::number::<u64>(SEED_RULE))]
     pub seed: Option<u64>,
 }
 

@@ -9,4 +9,5 @@ pub use analysis::{OnBound, Sensitivity};
 pub use problem::{Constraint, DesignError, DriverPeaks, EvalError, RunChoice, WingDesign};
 pub use spec::{
     DesignVariable, Objective, OptimizeSpec, PowerMeasure, Scale, VariableSpec, Vehicle,
+    BUDGET_RULE, INTEGER_RULES, SEED_RULE,
 };

@@ -175,7 +175,7 @@ impl RunChoice {
             None => ("optimize.budget", spec.and_then(|s| s.budget)),
         };
         if budget == Some(0) {
-            return Err(invalid(budget_key, 0, "must be >= 1 (simulations)"));
+            return Err(invalid(budget_key, 0, format!("must be {}", super::BUDGET_RULE)));
         }
         Ok(RunChoice {
             method,

@@ -172,6 +172,21 @@ impl VariableSpec {
 }
 
 /// `[vehicle]`: sets the lift constraint from the weight to carry.
+/// What `optimize.budget` (and `--budget`) allows.
+pub const BUDGET_RULE: &str = "an integer >= 1 (simulations)";
+/// What `optimize.seed` (and `--seed`) allows.
+pub const SEED_RULE: &str = "an integer in [0, 18446744073709551615]";
+/// What `vehicle.wings` allows.
+const WINGS_RULE: &str = "an integer >= 1";
+
+/// The whole-number fields of `[optimize]` and `[vehicle]` with what each
+/// allows, in words, for the problem file's type errors.
+pub const INTEGER_RULES: [(&str, &str); 3] = [
+    ("optimize.budget", BUDGET_RULE),
+    ("optimize.seed", SEED_RULE),
+    ("vehicle.wings", WINGS_RULE),
+];
+
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 #[non_exhaustive]
@@ -224,7 +239,7 @@ impl Vehicle {
             return Err(("vehicle.mass_kg", self.mass_kg, "must be finite and > 0"));
         }
         if self.wings == 0 {
-            return Err(("vehicle.wings", 0.0, "must be >= 1"));
+            return Err(("vehicle.wings", 0.0, "must be an integer >= 1"));
         }
         if !positive(self.lift_margin) {
             return Err((

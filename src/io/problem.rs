@@ -13,7 +13,7 @@ use serde::de::DeserializeOwned;
 use serde::Serialize;
 use toml::{Table, Value};
 
-use crate::design::{DesignError, OptimizeSpec, Vehicle, WingDesign};
+use crate::design::{DesignError, OptimizeSpec, Vehicle, WingDesign, INTEGER_RULES};
 use crate::io::fields::field_names;
 use crate::params::{Air, Drive, Hinge, Numerics, ParamError, Params, Thorax, Wing};
 
@@ -390,6 +390,8 @@ fn typed<T: DeserializeOwned>(value: Value, prefix: &str, origin: &str) -> Resul
         let mut message = one_line(e.message());
         if let Some((min, max)) = crate::params::integer_range(&field) {
             message.push_str(&format!("; must be an integer in [{min}, {max}]"));
+        } else if let Some((_, rule)) = INTEGER_RULES.iter().find(|(name, _)| *name == field) {
+            message.push_str(&format!("; must be {rule}"));
         }
         ProblemError::Schema {
             origin: origin.to_string(),
@@ -517,6 +519,12 @@ mod tests {
                  must be an integer in [4, 100000]",
             ),
             ("numerics.max_cycles=-5", "must be an integer in [1, 1000000]"),
+            (
+                "optimize.budget=1.5",
+                "optimize.budget: invalid type: floating point `1.5`, expected usize; \
+                 must be an integer >= 1 (simulations)",
+            ),
+            ("optimize.seed=-1", "must be an integer in [0, 18446744073709551615]"),
         ] {
             let e = default_with(&[set]).unwrap_err().to_string();
             assert!(e.contains(needle), "{set}: {e}");
