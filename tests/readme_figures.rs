@@ -1,0 +1,246 @@
+//! The optimum designs README *Optimizers* and *Vehicles* report, re-simulated
+//! at the design `summary.json` gave (5 significant digits): every figure the
+//! README quotes for them within its last shown digit, and each design a
+//! local optimum of its problem file: no ±1 % step of one variable that stays
+//! in the box and keeps every constraint raises PL by more than 0.01 %.
+//!
+//! The designs are those of `flapopt optimize` (default benchmark) and
+//! `flapopt optimize problems/<vehicle>.toml`, both the global method, 100
+//! simulations, seed 1.
+
+use std::path::Path;
+
+use flapopt::design::WingDesign;
+use flapopt::io::problem::ProblemFile;
+use flapopt::io::vehicle::VehicleReport;
+use flapopt::params::Params;
+use flapopt::simulate::{simulate, simulate_from, SimResult};
+
+/// One reported design: the problem file (`None`: the built-in benchmark)
+/// and k_α (N·m/rad), k_φ (N·m/rad), amplitude (°).
+struct Reported {
+    file: Option<&'static str>,
+    k_alpha: f64,
+    k_phi: f64,
+    amplitude_deg: f64,
+}
+
+/// The problem, its design problem, and the parameters at the design.
+fn load(d: &Reported) -> (ProblemFile, WingDesign, Params) {
+    let path = d
+        .file
+        .map(|f| format!("{}/problems/{f}", env!("CARGO_MANIFEST_DIR")));
+    let problem = ProblemFile::load(path.as_deref().map(Path::new), &[]).expect("problem file");
+    let design = problem.design(None).expect("design problem");
+    let mut params = problem.params.clone();
+    params.hinge.k_alpha_nm_per_rad = d.k_alpha;
+    params.thorax.k_phi_nm_per_rad = d.k_phi;
+    params.drive.amplitude_deg = d.amplitude_deg;
+    (problem, design, params)
+}
+
+/// `a` agrees with the quoted `b` to `rel` relative.
+fn near(what: &str, a: f64, b: f64, rel: f64) {
+    assert!(
+        (a - b).abs() <= rel * b.abs(),
+        "{what}: {a} against the quoted {b} (±{rel} relative)"
+    );
+}
+
+/// PL and feasibility of one result under `design`'s objective and constraints.
+fn assess(design: &WingDesign, r: &SimResult) -> (f64, bool) {
+    let e = design.assess(r).expect("a usable result");
+    (e.objective, e.is_feasible())
+}
+
+/// No in-box ±1 % step of one variable is feasible and better than `base`
+/// by more than 1e-4 relative (each step warm-started from `base`'s orbit).
+fn assert_local_optimum(design: &WingDesign, params: &Params, base: &SimResult) {
+    let (pl, _) = assess(design, base);
+    for (var, spec) in design.variables() {
+        for factor in [1.01, 0.99] {
+            let v = var.get(params) * factor;
+            if !(spec.min..=spec.max).contains(&v) {
+                continue;
+            }
+            let mut p = params.clone();
+            var.set(&mut p, v);
+            let r = simulate_from(&p, &base.periodic_state).expect("a neighbour simulates");
+            let (pl_step, feasible) = assess(design, &r);
+            assert!(
+                !feasible || pl_step <= pl * (1.0 + 1e-4),
+                "{} × {factor}: feasible with PL {pl_step} against {pl}",
+                var.key()
+            );
+        }
+    }
+}
+
+#[test]
+fn default_optimum() {
+    // README *Optimizers*: PL 0.22551 at k_α 3.77e-4, k_φ 5.83e-3, 43.7°,
+    // L̄ = 0.0200 N, largest Floquet multiplier 0.791, lift constraint active.
+    let d = Reported {
+        file: None,
+        k_alpha: 3.7652e-4,
+        k_phi: 5.8294e-3,
+        amplitude_deg: 43.705,
+    };
+    let (_, design, params) = load(&d);
+    let r = simulate(&params).expect("simulates");
+    near("PL", r.lift_per_power_n_per_w, 0.22551, 1e-4);
+    near("L", r.mean_lift_n, 0.0200, 2.5e-3);
+    near("|mu|", r.stability.max_floquet_modulus, 0.791, 1e-3);
+    assert!(r.stability.stable);
+    assert_local_optimum(&design, &params, &r);
+}
+
+/// The README vehicle table's figures of one vehicle.
+struct VehicleRow {
+    total_lift_n: f64,
+    lift_to_weight: f64,
+    total_power_w: f64,
+    specific_power_w_per_kg: f64,
+    peak_driver_torque_nm: f64,
+    peak_driver_power_w: f64,
+    hover_min: Option<f64>,
+    max_floquet_modulus: f64,
+}
+
+fn assert_vehicle(d: &Reported, row: &VehicleRow) {
+    let (problem, design, params) = load(d);
+    let r = simulate(&params).expect("simulates");
+    let vehicle = problem.vehicle.as_ref().expect("a [vehicle] section");
+    let v = VehicleReport::new(vehicle, &params, &r, design.power(), true).expect("a final cycle");
+    // Three shown digits: within half of the last digit, plus rounding.
+    let digit = 7e-3;
+    near("total lift", v.total_lift_n, row.total_lift_n, digit);
+    near("lift / weight", v.lift_to_weight, row.lift_to_weight, digit);
+    near("total power", v.total_power_w, row.total_power_w, digit);
+    near(
+        "specific power",
+        v.specific_power_w_per_kg,
+        row.specific_power_w_per_kg,
+        digit,
+    );
+    near(
+        "peak torque",
+        v.peak_driver_torque_nm,
+        row.peak_driver_torque_nm,
+        digit,
+    );
+    near(
+        "peak power",
+        v.peak_driver_power_w,
+        row.peak_driver_power_w,
+        digit,
+    );
+    match (v.hover_time_s, row.hover_min) {
+        (Some(s), Some(min)) => near("hover", s / 60.0, min, digit),
+        (None, None) => {}
+        (got, quoted) => panic!("hover time {got:?} s against the quoted {quoted:?} min"),
+    }
+    near(
+        "|mu|",
+        r.stability.max_floquet_modulus,
+        row.max_floquet_modulus,
+        digit,
+    );
+    assert!(r.stability.stable);
+    assert_local_optimum(&design, &params, &r);
+}
+
+#[test]
+fn nano_hummingbird_optimum() {
+    assert_vehicle(
+        &Reported {
+            file: Some("nano_hummingbird.toml"),
+            // All the digits here: at 5 digits a 400-step cycle has an
+            // unstable periodic state (see the test below).
+            k_alpha: 0.0013076015668073175,
+            k_phi: 0.01582155750236378,
+            amplitude_deg: 52.57851420309704,
+        },
+        &VehicleRow {
+            total_lift_n: 0.186,
+            lift_to_weight: 1.00,
+            total_power_w: 1.29,
+            specific_power_w_per_kg: 68.0,
+            peak_driver_torque_nm: 7.97e-3,
+            peak_driver_power_w: 1.35,
+            hover_min: Some(10.3),
+            max_floquet_modulus: 0.508,
+        },
+    );
+}
+
+#[test]
+fn robobee_optimum() {
+    assert_vehicle(
+        &Reported {
+            file: Some("robobee.toml"),
+            k_alpha: 3.8439e-6,
+            k_phi: 3.3709e-5,
+            amplitude_deg: 20.0,
+        },
+        &VehicleRow {
+            total_lift_n: 7.85e-4,
+            lift_to_weight: 1.00,
+            total_power_w: 2.88e-3,
+            specific_power_w_per_kg: 36.0,
+            peak_driver_torque_nm: 1.62e-5,
+            peak_driver_power_w: 3.36e-3,
+            hover_min: None,
+            max_floquet_modulus: 0.768,
+        },
+    );
+}
+
+#[test]
+fn the_largest_multiplier_depends_on_the_step() {
+    // docs/numerics.md, *The multipliers and the step*: largest |μ| at 400,
+    // 800 and 1600 steps per cycle, each without refinement.
+    let cases = [
+        (
+            Reported {
+                file: None,
+                k_alpha: 3.7652e-4,
+                k_phi: 5.8294e-3,
+                amplitude_deg: 43.705,
+            },
+            [0.7915, 0.8764, 0.8968],
+        ),
+        (
+            Reported {
+                file: Some("robobee.toml"),
+                k_alpha: 3.8439e-6,
+                k_phi: 3.3709e-5,
+                amplitude_deg: 20.0,
+            },
+            [0.768, 0.565, 0.563],
+        ),
+        (
+            Reported {
+                file: Some("nano_hummingbird.toml"),
+                k_alpha: 1.3076e-3,
+                k_phi: 1.5822e-2,
+                amplitude_deg: 52.579,
+            },
+            [1.308, 0.508, 0.521],
+        ),
+    ];
+    for (d, moduli) in cases {
+        let (_, _, mut params) = load(&d);
+        for (steps, mu) in [400, 800, 1600].into_iter().zip(moduli) {
+            params.numerics.steps_per_cycle = steps;
+            let r = simulate(&params).expect("simulates");
+            assert_eq!(r.stats.steps_per_cycle, steps, "{:?} refined", d.file);
+            near(
+                &format!("{:?} at {steps} steps: |mu|", d.file),
+                r.stability.max_floquet_modulus,
+                mu,
+                1.5e-3,
+            );
+        }
+    }
+}
