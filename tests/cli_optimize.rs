@@ -133,3 +133,43 @@ fn unreachable_lift_reports_the_least_violation() {
     assert!(text.contains("no feasible point found"), "{text}");
     assert!(text.contains("violation"), "{text}");
 }
+
+#[test]
+fn a_point_short_of_a_local_optimum_is_flagged() {
+    // Eight Nelder–Mead simulations stop far from an optimum: the ±10 %
+    // sensitivity steps that keep every constraint and raise PL are listed,
+    // and they are exactly the sensitivity rows with ΔPL > 0 and g ≥ 0.
+    let args = ["--method", "nelder-mead"];
+    let v = json(&args);
+    let better = v["better_steps"].as_array().expect("better_steps");
+    let mut expected = Vec::new();
+    for s in v["sensitivity"].as_array().expect("sensitivity") {
+        for (factor, d, g) in [
+            (1.1, &s["delta_pl_up"], &s["min_constraint_up"]),
+            (0.9, &s["delta_pl_down"], &s["min_constraint_down"]),
+        ] {
+            if let (Some(d), Some(g)) = (d.as_f64(), g.as_f64()) {
+                if d > 0.0 && g >= 0.0 {
+                    expected.push((s["variable"].as_str().unwrap().to_string(), factor, d));
+                }
+            }
+        }
+    }
+    assert!(
+        !expected.is_empty(),
+        "8 simulations reached an optimum: {v}"
+    );
+    let got: Vec<(String, f64, f64)> = better
+        .iter()
+        .map(|b| {
+            (
+                b["variable"].as_str().unwrap().to_string(),
+                b["factor"].as_f64().unwrap(),
+                b["delta_pl"].as_f64().unwrap(),
+            )
+        })
+        .collect();
+    assert_eq!(got, expected);
+    let text = optimize(&args).stdout;
+    assert!(text.contains("not a local optimum: "), "{text}");
+}

@@ -14,7 +14,9 @@
 //! variables fixed: ΔPL₊ = PL(1.1 v) − PL(v) and ΔPL₋ = PL(0.9 v) − PL(v),
 //! with the lift constraint's value there, so the user sees which spring
 //! needs a tight tolerance and whether a 10 % error breaks the constraint.
-//! At a bound the step out of the box is 0 (and reported as such).
+//! At a bound the step out of the box is 0 (and reported as such). A step
+//! that keeps every constraint and raises PL ([`Sensitivity::better_steps`])
+//! shows the reported point is no local optimum: the optimizer stopped short.
 
 use rayon::prelude::*;
 use serde::Serialize;
@@ -51,6 +53,36 @@ pub struct Sensitivity {
     /// Smallest constraint value g at 1.1 v and 0.9 v (< 0: infeasible).
     pub min_constraint_up: Option<f64>,
     pub min_constraint_down: Option<f64>,
+}
+
+/// A ±10 % step of one variable that keeps every constraint and raises PL.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct BetterStep {
+    pub variable: &'static str,
+    /// The factor on the variable: 1.1 or 0.9.
+    pub factor: f64,
+    /// PL there minus PL at the reported point (> 0).
+    pub delta_pl: f64,
+}
+
+impl Sensitivity {
+    /// The steps of this study that are feasible and better than the point.
+    pub fn better_steps(&self) -> Vec<BetterStep> {
+        [
+            (1.0 + STEP, self.delta_pl_up, self.min_constraint_up),
+            (1.0 - STEP, self.delta_pl_down, self.min_constraint_down),
+        ]
+        .into_iter()
+        .filter_map(|(factor, d, g)| match (d, g) {
+            (Some(d), Some(g)) if d > 0.0 && g >= 0.0 => Some(BetterStep {
+                variable: self.variable,
+                factor,
+                delta_pl: d,
+            }),
+            _ => None,
+        })
+        .collect()
+    }
 }
 
 impl WingDesign {
@@ -139,5 +171,49 @@ impl WingDesign {
                 }
             })
             .collect()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn better_steps_are_the_feasible_improvements() {
+        // The RoboBee file's surrogate optimum (60 simulations): 0.9 × the
+        // amplitude kept both constraints and raised PL by 0.00658 N/W.
+        let s = Sensitivity {
+            variable: "amplitude_deg",
+            value: 41.259,
+            delta_pl_up: Some(-0.01787),
+            delta_pl_down: Some(0.00658),
+            min_constraint_up: Some(0.236),
+            min_constraint_down: Some(0.183),
+        };
+        assert_eq!(
+            s.better_steps(),
+            vec![BetterStep {
+                variable: "amplitude_deg",
+                factor: 1.0 - STEP,
+                delta_pl: 0.00658
+            }]
+        );
+        // Infeasible, no better, failed, or out of the box (0, no g): none.
+        let none = [
+            (Some(0.002), Some(-0.505)),
+            (Some(-0.001), Some(0.2)),
+            (None, None),
+            (Some(0.0), None),
+        ];
+        for (d, g) in none {
+            let s = Sensitivity {
+                delta_pl_up: d,
+                min_constraint_up: g,
+                delta_pl_down: d,
+                min_constraint_down: g,
+                ..s.clone()
+            };
+            assert!(s.better_steps().is_empty(), "{d:?}, {g:?}");
+        }
     }
 }

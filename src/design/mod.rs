@@ -5,7 +5,7 @@ pub mod analysis;
 pub mod problem;
 pub mod spec;
 
-pub use analysis::{OnBound, Sensitivity};
+pub use analysis::{BetterStep, OnBound, Sensitivity};
 pub use problem::{Constraint, DesignError, DriverPeaks, EvalError, RunChoice, WingDesign};
 pub use spec::{
     DesignVariable, Objective, OptimizeSpec, PowerMeasure, Scale, VariableSpec, Vehicle,

@@ -13,7 +13,9 @@ use super::output::{create_out_dir, to_json, write_text, OutputError, VERSION};
 use super::plot::write_convergence_png;
 use super::vehicle::{vehicle_text, VehicleReport};
 use super::ProblemFile;
-use crate::design::{Constraint, OnBound, PowerMeasure, RunChoice, Sensitivity, WingDesign};
+use crate::design::{
+    BetterStep, Constraint, OnBound, PowerMeasure, RunChoice, Sensitivity, WingDesign,
+};
 use crate::optimize::Evaluation;
 use crate::optimize::{Method, OptResult, StopReason};
 use crate::simulate::SimResult;
@@ -68,6 +70,9 @@ pub struct OptimizeReport<'a> {
     pub sensitivity: Vec<Sensitivity>,
     /// How `sensitivity` was obtained.
     pub sensitivity_method: &'static str,
+    /// The steps of `sensitivity` that are feasible and better than `best`:
+    /// when any, `best` is no local optimum (the optimizer stopped short).
+    pub better_steps: Vec<BetterStep>,
     /// With a `[vehicle]`: what the reported point (best, else least
     /// violation) means for the vehicle; set by the caller, which simulates
     /// that point again for its final cycle.
@@ -153,6 +158,7 @@ impl<'a> OptimizeReport<'a> {
                 .unwrap_or_default(),
             sensitivity: Vec::new(),
             sensitivity_method: SENSITIVITY_METHOD,
+            better_steps: Vec::new(),
             method: run.method,
             evaluations: run.evaluations,
             stop_reason: run.stop_reason,
@@ -185,6 +191,11 @@ impl OptimizeReport<'_> {
             .and_then(|r| r.objective().map(|pl| (r, pl)))
         {
             self.sensitivity = design.sensitivity(&r.x, pl);
+            self.better_steps = self
+                .sensitivity
+                .iter()
+                .flat_map(Sensitivity::better_steps)
+                .collect();
         }
         self
     }
@@ -340,6 +351,19 @@ fn analysis_text(t: &mut String, report: &OptimizeReport<'_>) {
                 fmt(s.delta_pl_down, s.min_constraint_down)
             );
         }
+    }
+    if !report.better_steps.is_empty() {
+        let steps: Vec<String> = report
+            .better_steps
+            .iter()
+            .map(|b| format!("{} × {} ({:+.5})", b.variable, b.factor, b.delta_pl))
+            .collect();
+        let _ = writeln!(
+            t,
+            "  not a local optimum: {} keep every constraint and raise PL; \
+             the optimizer stopped short (raise --budget, or --method global)",
+            steps.join(", ")
+        );
     }
 }
 
