@@ -59,7 +59,8 @@ pub struct Sensitivity {
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct BetterStep {
     pub variable: &'static str,
-    /// The factor on the variable: 1.1 or 0.9.
+    /// The factor on the variable: 1.1 or 0.9 (the step cut to the box,
+    /// as the sensitivity study cuts it).
     pub factor: f64,
     /// PL there minus PL at the reported point (> 0).
     pub delta_pl: f64,
