@@ -25,6 +25,21 @@ struct Reported {
     amplitude_deg: f64,
 }
 
+/// `flapopt optimize`'s optimum.
+const DEFAULT_OPTIMUM: Reported = Reported {
+    file: None,
+    k_alpha: 3.7652e-4,
+    k_phi: 5.8294e-3,
+    amplitude_deg: 43.705,
+};
+/// `flapopt optimize problems/robobee.toml`'s optimum.
+const ROBOBEE_OPTIMUM: Reported = Reported {
+    file: Some("robobee.toml"),
+    k_alpha: 3.8439e-6,
+    k_phi: 3.3709e-5,
+    amplitude_deg: 20.0,
+};
+
 /// The problem, its design problem, and the parameters at the design.
 fn load(d: &Reported) -> (ProblemFile, WingDesign, Params) {
     let path = d
@@ -80,13 +95,7 @@ fn assert_local_optimum(design: &WingDesign, params: &Params, base: &SimResult) 
 fn default_optimum() {
     // README *Optimizers*: PL 0.22551 at k_α 3.77e-4, k_φ 5.83e-3, 43.7°,
     // L̄ = 0.0200 N, largest Floquet multiplier 0.791, lift constraint active.
-    let d = Reported {
-        file: None,
-        k_alpha: 3.7652e-4,
-        k_phi: 5.8294e-3,
-        amplitude_deg: 43.705,
-    };
-    let (_, design, params) = load(&d);
+    let (_, design, params) = load(&DEFAULT_OPTIMUM);
     let r = simulate(&params).expect("simulates");
     near("PL", r.lift_per_power_n_per_w, 0.22551, 1e-4);
     near("L", r.mean_lift_n, 0.0200, 2.5e-3);
@@ -177,12 +186,7 @@ fn nano_hummingbird_optimum() {
 #[test]
 fn robobee_optimum() {
     assert_vehicle(
-        &Reported {
-            file: Some("robobee.toml"),
-            k_alpha: 3.8439e-6,
-            k_phi: 3.3709e-5,
-            amplitude_deg: 20.0,
-        },
+        &ROBOBEE_OPTIMUM,
         &VehicleRow {
             total_lift_n: 7.85e-4,
             lift_to_weight: 1.00,
@@ -201,24 +205,8 @@ fn the_largest_multiplier_depends_on_the_step() {
     // docs/numerics.md, *The multipliers and the step*: largest |μ| at 400,
     // 800 and 1600 steps per cycle, each without refinement.
     let cases = [
-        (
-            Reported {
-                file: None,
-                k_alpha: 3.7652e-4,
-                k_phi: 5.8294e-3,
-                amplitude_deg: 43.705,
-            },
-            [0.7915, 0.8764, 0.8968],
-        ),
-        (
-            Reported {
-                file: Some("robobee.toml"),
-                k_alpha: 3.8439e-6,
-                k_phi: 3.3709e-5,
-                amplitude_deg: 20.0,
-            },
-            [0.768, 0.565, 0.563],
-        ),
+        (DEFAULT_OPTIMUM, [0.7915, 0.8764, 0.8968]),
+        (ROBOBEE_OPTIMUM, [0.768, 0.565, 0.563]),
         (
             Reported {
                 file: Some("nano_hummingbird.toml"),
@@ -243,4 +231,42 @@ fn the_largest_multiplier_depends_on_the_step() {
             );
         }
     }
+}
+
+#[test]
+fn robobee_optimum_is_pitch_driven_and_beats_the_surrogate_design() {
+    // README *Vehicles*: the wing swings ±15.7° while pitching ±56°; of the
+    // mean lift 33 % is translational, 25 % coupling, 42 % added mass; the
+    // surrogate's earlier design (41.3°) is 27 % below in PL.
+    let (_, design, params) = load(&ROBOBEE_OPTIMUM);
+    let r = simulate(&params).expect("simulates");
+    near("phi_w amplitude", r.amplitude_deg.phi_w, 15.7, 5e-3);
+    near("alpha amplitude", r.amplitude_deg.alpha, 56.3, 2e-3);
+    let c = &r.final_cycle;
+    let n = c.lift_n.len() - 1; // the last sample closes the cycle
+    let mean = |v: &[f64]| v[..n].iter().sum::<f64>() / n as f64;
+    let lift = mean(&c.lift_n);
+    for (what, part, share) in [
+        ("translational", &c.lift_translational_n, 0.33),
+        ("coupling", &c.lift_coupling_n, 0.25),
+        ("added mass", &c.lift_added_mass_n, 0.42),
+    ] {
+        let got = mean(part) / lift;
+        assert!((got - share).abs() <= 0.01, "{what}: {got} of the lift");
+    }
+    let (best, _) = assess(&design, &r);
+    let (_, _, old) = load(&Reported {
+        k_alpha: 3.258632086457687e-6,
+        k_phi: 1.1095257176374416e-4,
+        amplitude_deg: 41.25901637297099,
+        ..ROBOBEE_OPTIMUM
+    });
+    let (pl_old, feasible) = assess(&design, &simulate(&old).expect("simulates"));
+    assert!(feasible);
+    near(
+        "surrogate design's shortfall",
+        1.0 - pl_old / best,
+        0.27,
+        0.02,
+    );
 }
