@@ -361,6 +361,56 @@ fn warm_start_from_a_neighbour() {
     );
 }
 
+/// Why a warm start 2 % away still builds a monodromy of its own
+/// (docs/numerics.md, *Warm starts*): the multiplier pair led by the pitch
+/// α rotates by ~15° per 1 % of k_α (17.3° → 48.1° at +2 %), so the
+/// neighbour's M − I is no Newton matrix for the design. A chord iteration
+/// X ← X − (M_A − I)⁻¹ G_B(X) contracts, to first order, at the spectral
+/// radius of I − (M_A − I)⁻¹(M_B − I): 0.94. The in-plane pair is not the
+/// cause: it stays at 62.3°, |μ − 1| ≈ 1.04, so M − I is well conditioned.
+#[test]
+fn a_neighbours_monodromy_is_no_newton_matrix_two_percent_away() {
+    let p = benchmark(ThoraxModel::Compliant);
+    let mut q = p.clone();
+    q.hinge.k_alpha_nm_per_rad *= 1.02;
+    let orbit = |p: &Params| {
+        let model = Model::new(p).unwrap();
+        let set = flapopt::simulate::settings(p);
+        let o = flapopt::integrate::periodic::steady_state(&model, &set).unwrap();
+        let (m, offset) = o.monodromy.expect("the orbit's monodromy");
+        assert!(offset <= flapopt::integrate::periodic::FLOQUET_OFFSET);
+        Scale::of(&model).monodromy(&m)
+    };
+    let (ma, mb) = (orbit(&p), orbit(&q));
+    // Multipliers sorted by modulus: the in-plane pair first, then the α pair.
+    let pairs = |m: &DMatrix<f64>| {
+        let s = analyse(m);
+        let mu: Vec<Complex<f64>> = s
+            .multipliers
+            .iter()
+            .map(|z| Complex::new(z[0], z[1]))
+            .collect();
+        assert!((mu[0].norm() - s.in_plane_modulus).abs() < 1e-12);
+        let angle = |z: Complex<f64>| z.arg().abs().to_degrees();
+        (mu[0], angle(mu[0]), angle(mu[2]))
+    };
+    let (ua, ua_deg, alpha_a) = pairs(&ma);
+    let (_, ub_deg, alpha_b) = pairs(&mb);
+    eprintln!("in-plane {ua_deg:.2}° → {ub_deg:.2}°, α pair {alpha_a:.1}° → {alpha_b:.1}°");
+    assert!((ua_deg - 62.3).abs() < 1.0 && (ua_deg - ub_deg).abs() < 0.5);
+    assert!(((ua - Complex::new(1.0, 0.0)).norm() - 1.04).abs() < 0.05);
+    assert!((alpha_a - 17.3).abs() < 2.0 && (alpha_b - 48.1).abs() < 2.0);
+    let eye = DMatrix::<f64>::identity(NX, NX);
+    let e = &eye - (&ma - &eye).lu().solve(&(&mb - &eye)).unwrap();
+    let rho = e
+        .complex_eigenvalues()
+        .iter()
+        .map(|z| z.norm())
+        .fold(0.0, f64::max);
+    eprintln!("chord rate with the neighbour's monodromy: {rho:.3}");
+    assert!((rho - 0.94).abs() < 0.03, "{rho}");
+}
+
 /// The beetle validation case (bending ~40°): Anderson mixing converges to
 /// a periodic state that plain marching from rest does not settle on
 /// (docs/numerics.md); its Floquet multipliers say why: a pair outside the
