@@ -235,6 +235,58 @@ fn a_mirrored_monodromy_matches_the_exact_one_on_the_orbit() {
     assert_eq!((off, n), (0.0, n0));
 }
 
+/// The default search solves the half-period map Ψ(X) = R X(T/2) (its
+/// cycles after the predictor take half the steps) and reports the full
+/// cycle as the first half and the reflected second, with the monodromy
+/// (R T_h)². Both are what the cycle map gives: one full cycle marched step
+/// by step from the reported periodic state returns to it within the
+/// tolerance, has the same L̄ and P̄ (to the steps' Newton tolerance) and
+/// the same multipliers.
+#[test]
+fn the_half_period_search_reports_what_a_full_cycle_gives() {
+    let p = benchmark(ThoraxModel::Compliant);
+    let r = run(&p);
+    let steps = p.numerics.steps_per_cycle;
+    let predictor = flapopt::integrate::periodic::PREDICTOR_CYCLES;
+    let coarse = flapopt::integrate::periodic::predictor_steps(steps);
+    assert_eq!(
+        r.stats.steps,
+        predictor * coarse + (r.stats.cycles - predictor) * steps / 2,
+        "{:?}",
+        r.stats
+    );
+    let m = Model::new(&p).unwrap();
+    let sc = Scale::of(&m);
+    let (w, wd): (DofVec, DofVec) = (r.periodic_state.w.into(), r.periodic_state.wd.into());
+    let c = cycle::run(
+        &m,
+        &newmark(&p, steps),
+        steps,
+        (&w, &wd),
+        cycle::Options::with_monodromy(),
+        &mut Stats::default(),
+    )
+    .unwrap();
+    let mismatch = (sc.pack(&c.end.w, &c.end.wd) - sc.pack(&w, &wd)).amax();
+    let lift = flapopt::simulate::mean(&c.series.lift_n);
+    let power = flapopt::simulate::mean(&c.series.power_w);
+    let full = analyse(&sc.monodromy(&c.monodromy.unwrap()));
+    eprintln!(
+        "full cycle: mismatch {mismatch:.2e} (reported {:.2e}); ΔL̄ {:.1e}, ΔP̄ {:.1e}; |μ| {} vs {}",
+        r.stats.periodic_residual,
+        rel(lift, r.mean_lift_n),
+        rel(power, r.mean_power_w),
+        full.max_floquet_modulus,
+        r.stability.max_floquet_modulus
+    );
+    assert!(mismatch <= p.numerics.periodic_tol, "{mismatch:e}");
+    // Up to the steps' Newton tolerance (the fresh cycle starts its steps
+    // from extrapolation): 7e-9 and 5e-8, as between the solvers.
+    assert!(rel(lift, r.mean_lift_n) < 1e-7 && rel(power, r.mean_power_w) < 1e-7);
+    assert!((full.max_floquet_modulus - r.stability.max_floquet_modulus).abs() < 1e-6);
+    assert!((full.in_plane_modulus - r.stability.in_plane_modulus).abs() < 1e-6);
+}
+
 #[test]
 fn linear_multipliers_match_the_trapezoidal_and_continuous_values() {
     let mut p = benchmark(ThoraxModel::Rigid);
@@ -334,10 +386,10 @@ fn cold_benchmark_takes_at_most_two_newton_iterations_per_step() {
     let per_step = s.newton_iterations as f64 / s.steps as f64;
     eprintln!("{s:?}: {per_step:.3} iterations per step");
     assert!(per_step <= 2.0, "{per_step}");
-    // A steering monodromy cycle of 401 tangents and the orbit's own of 200
-    // (its second half mirrored), plus the few step matrices the other
+    // Two monodromy cycles of the half-period map, 201 tangents each (one
+    // steering, one on the orbit), plus the few step matrices the other
     // cycles rebuild.
-    assert!((601..900).contains(&s.jacobians), "{}", s.jacobians);
+    assert!((402..700).contains(&s.jacobians), "{}", s.jacobians);
     assert!(r.stability.monodromy_offset <= flapopt::integrate::periodic::FLOQUET_OFFSET);
 }
 

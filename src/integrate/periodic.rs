@@ -58,7 +58,7 @@ use nalgebra::{DMatrix, DVector};
 
 use super::anderson::Anderson;
 use super::cycle::{march, CycleError, Marched, Monodromy, Options, Sens, NX};
-use super::newmark::{Jacobian, Newmark};
+use super::newmark::{Jacobian, Newmark, State};
 use super::record::Stats;
 use crate::params::Acceleration;
 use super::dynamics::Dynamics;
@@ -255,6 +255,9 @@ struct Search<'a, M> {
     exact: Option<(Monodromy, DVector<f64>, f64)>,
     /// Whether the shooting (not the predictor or the fallback) is running.
     shooting: bool,
+    /// The reflection signs r while the shooting runs on the half-period
+    /// map Ψ(X) = R X(T/2) ([`Search::shoot_half`]).
+    half: Option<DofVec>,
 }
 
 /// How accurately a cycle's steps are solved.
@@ -310,6 +313,10 @@ impl<M: Dynamics> Search<'_, M> {
             nm.tol = nm.tol.max(rel * nm.accel_scale);
         }
         let mut steps = self.set.steps_per_cycle;
+        let half = self.half.filter(|_| self.shooting);
+        if half.is_some() {
+            steps /= 2;
+        }
         if let Accuracy::Predict { gamma, steps: n } = accuracy {
             nm.tol = nm.tol.max(PREDICTOR_TOL * nm.accel_scale);
             steps = n;
@@ -321,9 +328,9 @@ impl<M: Dynamics> Search<'_, M> {
             reference: self.reference.as_ref(),
             local: &self.local,
             matrices: &self.matrices,
-            mirror: Some(MIRROR_LIMIT),
+            mirror: half.is_none().then_some(MIRROR_LIMIT),
         };
-        let c = march(
+        let mut c = march(
             self.model,
             &nm,
             steps,
@@ -332,6 +339,18 @@ impl<M: Dynamics> Search<'_, M> {
             &mut self.stats,
         )
         .map_err(|error| PeriodicError::Step { cycle, error })?;
+        let end = match half {
+            Some(r) => {
+                // Ψ(X) = R X(T/2), ∂Ψ/∂X = R T_h.
+                if let Some(m) = c.monodromy.as_mut() {
+                    for i in 0..NX {
+                        m.row_mut(i).scale_mut(r[i % NDOF]);
+                    }
+                }
+                reflect(&c.end, &r, 0.0)
+            }
+            None => c.end,
+        };
         if let Some(m) = c.monodromy {
             self.exact = Some((m, self.scale.pack(&w0, &wd0), c.mirror_offset));
         }
@@ -344,7 +363,7 @@ impl<M: Dynamics> Search<'_, M> {
         }
         self.stats.cycles = cycle;
         let x = self.scale.pack(&w0, &wd0);
-        let g = self.scale.pack(&c.end.w, &c.end.wd);
+        let g = self.scale.pack(&end.w, &end.wd);
         let residual = (&g - &x).amax();
         self.stats.periodic_residual = residual;
         Ok(Eval {
@@ -442,6 +461,15 @@ impl<M: Dynamics> Search<'_, M> {
                         }
                     }
                 }
+                let best = match self.half {
+                    Some(r) => match self.unfold(best, r) {
+                        Ok(Ok(full)) => full,
+                        Ok(Err(g)) => return Ok(Err(g)),
+                        Err(PeriodicError::Step { .. }) => return Ok(Err(x0)),
+                        Err(e) => return Err(e),
+                    },
+                    None => best,
+                };
                 return Ok(Ok(self.done(best, Acceleration::Shooting)));
             }
             if failures >= NEWTON_FAILURES {
@@ -517,6 +545,54 @@ impl<M: Dynamics> Search<'_, M> {
         }
     }
 
+    /// The full cycle from a fixed point x of the half-period map: its first
+    /// half (`e`, from x) and the second, marched from Ψ(x) = R X(T/2) and
+    /// reflected (the equations' symmetry: Φ = Ψ ∘ Ψ for every state), and
+    /// the monodromy (R T_h)² of the full cycle from the last half-period
+    /// one, exact on the orbit to |Ψ(x) − x|, which counts to its
+    /// distance. `Ok(Err(Ψ(x)))` when the full cycle's mismatch is above
+    /// the tolerance.
+    fn unfold(&mut self, e: Eval, r: DofVec) -> Result<Result<Eval, DVector<f64>>, PeriodicError> {
+        let (w, wd) = self.scale.unpack(&e.g);
+        let opts = Options {
+            sensitivity: false,
+            reference: Some(&e.cycle),
+            local: &self.local,
+            matrices: &self.matrices,
+            mirror: None,
+        };
+        let cycle = self.stats.cycles + 1;
+        let steps = self.set.steps_per_cycle / 2;
+        let second = march(self.model, &self.nm, steps, (&w, &wd), opts, &mut self.stats)
+            .map_err(|error| PeriodicError::Step { cycle, error })?;
+        self.stats.cycles = cycle;
+        let shift = 0.5 * self.model.period();
+        let mut full = e.cycle;
+        full.states
+            .extend(second.states.iter().map(|s| reflect(s, &r, shift)));
+        full.end = reflect(&second.end, &r, shift);
+        full.monodromy = None;
+        full.local.clear();
+        full.matrices.clear();
+        if let Some((m, _, mirror)) = self.exact.as_mut() {
+            *m = *m * *m;
+            *mirror += e.residual;
+        }
+        let g = self.scale.pack(&full.end.w, &full.end.wd);
+        let residual = (&g - &e.x).amax();
+        self.stats.periodic_residual = residual;
+        if residual > self.set.tol {
+            return Ok(Err(e.g));
+        }
+        Ok(Ok(Eval {
+            x: e.x,
+            g,
+            residual,
+            cycle: full,
+            full: e.full,
+        }))
+    }
+
     /// `count` predictor cycles of `steps` steps with Newmark's γ from x
     /// (fewer when the cycle budget is short: the shooting keeps at least
     /// one cycle of what remains); the predicted cycle-start state.
@@ -561,6 +637,30 @@ impl<M: Dynamics> Search<'_, M> {
             };
         }
         self.shooting = true;
+        // On the half-period map first, where the equations have the
+        // symmetry and a cycle has an even number of steps; where that
+        // finds no symmetric periodic state, on the cycle map.
+        let r = self
+            .model
+            .half_period_reflection()
+            .filter(|_| self.set.steps_per_cycle.is_multiple_of(2));
+        if r.is_some() {
+            self.half = r;
+            let shot = self.shoot(x.clone());
+            self.half = None;
+            // A stable symmetric orbit is the answer; an unstable one is
+            // not (an asymmetric orbit may attract the wing), nor a search
+            // that found none: the cycle map's search from x decides.
+            if let Ok(Ok(p)) = shot {
+                if stable(&p, &self.scale) {
+                    self.shooting = false;
+                    return Ok(Ok(p));
+                }
+            }
+            (self.reference, self.exact) = (None, None);
+            self.local.clear();
+            self.matrices.clear();
+        }
         let shot = self.shoot(x);
         self.shooting = false;
         shot
@@ -661,6 +761,23 @@ impl<M: Dynamics> Search<'_, M> {
     }
 }
 
+/// Whether the orbit's multipliers say stable (none known: not).
+fn stable(p: &Periodic, scale: &Scale) -> bool {
+    p.monodromy
+        .as_ref()
+        .is_some_and(|(m, _)| super::floquet::analyse(&scale.monodromy(m)).stable)
+}
+
+/// State s reflected, R s, and `shift` later.
+fn reflect(s: &State, r: &DofVec, shift: f64) -> State {
+    State {
+        t: s.t + shift,
+        w: s.w.component_mul(r),
+        wd: s.wd.component_mul(r),
+        wdd: s.wdd.component_mul(r),
+    }
+}
+
 /// The Newton step ΔX = −B⁻¹ G(X) at `e` from the SVD of B, singular
 /// values below [`SINGULAR_CUTOFF`]·σ_max dropped; `None` when it is not
 /// finite.
@@ -715,6 +832,7 @@ pub fn steady_state_from<M: Dynamics>(
         matrices: Vec::new(),
         exact: None,
         shooting: false,
+        half: None,
     };
     let (w, wd) = start.copied().unwrap_or_else(|| rest(model));
     let x = scale.pack(&w, &wd);
