@@ -49,8 +49,16 @@ fn neighbour() -> (Params, PeriodicState) {
     (p, start)
 }
 
+/// The solvers compared side by side: the default, its half-period
+/// variant and Anderson mixing.
+const SOLVERS: [Acceleration; 3] = [
+    Acceleration::Shooting,
+    Acceleration::HalfPeriod,
+    Acceleration::Anderson,
+];
+
 fn solvers(c: &mut Criterion) {
-    for acc in [Acceleration::Shooting, Acceleration::Anderson] {
+    for acc in SOLVERS {
         let r = flapopt::simulate(&with(acc)).expect("converges");
         eprintln!(
             "{acc:?}: L̄ {:.10e} N, P̄ {:.10e} W, solver {:?}, stats {:?}",
@@ -61,7 +69,7 @@ fn solvers(c: &mut Criterion) {
     let w = simulate_from(&q, &start).expect("converges");
     eprintln!("warm (k_α +2 %): cycles {}, stats {:?}", w.cycles, w.stats);
     let mut g = quick(c);
-    for acc in [Acceleration::Shooting, Acceleration::Anderson] {
+    for acc in SOLVERS {
         let p = with(acc);
         g.bench_with_input(BenchmarkId::new("cold", format!("{acc:?}")), &p, |b, p| {
             b.iter(|| evaluate(p))
@@ -69,6 +77,13 @@ fn solvers(c: &mut Criterion) {
     }
     g.bench_function("warm_shooting_kalpha_2pc", |b| {
         b.iter(|| simulate_from(&q, &start).expect("converges").mean_lift_n)
+    });
+    let mut qh = q.clone();
+    qh.numerics.acceleration = Acceleration::HalfPeriod;
+    let wh = simulate_from(&qh, &start).expect("converges");
+    eprintln!("warm half-period (k_α +2 %): stats {:?}", wh.stats);
+    g.bench_function("warm_half_period_kalpha_2pc", |b| {
+        b.iter(|| simulate_from(&qh, &start).expect("converges").mean_lift_n)
     });
     // The best start a warm search can have: the design's own periodic
     // state (a floor for every warm start from a neighbour).

@@ -135,6 +135,10 @@ pub enum Acceleration {
     /// Newton shooting on the cycle map with the monodromy matrix, falling
     /// back to Anderson mixing when Newton stalls (docs/numerics.md).
     Shooting,
+    /// Newton shooting on the half-period map first (a symmetric orbit,
+    /// half the steps per Newton iteration), then as `shooting` where that
+    /// finds no stable symmetric orbit (docs/numerics.md).
+    HalfPeriod,
 }
 
 impl Acceleration {
@@ -144,6 +148,7 @@ impl Acceleration {
             Acceleration::None => "none",
             Acceleration::Anderson => "anderson",
             Acceleration::Shooting => "shooting",
+            Acceleration::HalfPeriod => "half-period",
         }
     }
 }

@@ -235,17 +235,32 @@ fn a_mirrored_monodromy_matches_the_exact_one_on_the_orbit() {
     assert_eq!((off, n), (0.0, n0));
 }
 
-/// The default search solves the half-period map Ψ(X) = R X(T/2) (its
-/// cycles after the predictor take half the steps) and reports the full
-/// cycle as the first half and the reflected second, with the monodromy
-/// (R T_h)². Both are what the cycle map gives: one full cycle marched step
-/// by step from the reported periodic state returns to it within the
-/// tolerance, has the same L̄ and P̄ (to the steps' Newton tolerance) and
-/// the same multipliers.
+/// `half-period` solves the half-period map Ψ(X) = R X(T/2) (its cycles
+/// after the predictor take half the steps) and reports the full cycle as
+/// the first half and the reflected second, with the monodromy (R T_h)².
+/// Both are what the cycle map gives: one full cycle marched step by step
+/// from the reported periodic state returns to it within the tolerance,
+/// has the same L̄ and P̄ (to the steps' Newton tolerance) and the same
+/// multipliers; and they agree with `shooting` as closely, with fewer
+/// Jacobians (538 against 737 on the benchmark).
 #[test]
 fn the_half_period_search_reports_what_a_full_cycle_gives() {
-    let p = benchmark(ThoraxModel::Compliant);
+    let mut p = benchmark(ThoraxModel::Compliant);
+    let shot = run(&p);
+    p.numerics.acceleration = Acceleration::HalfPeriod;
     let r = run(&p);
+    assert_eq!(r.status.solver, Acceleration::HalfPeriod);
+    assert!(
+        rel(r.mean_lift_n, shot.mean_lift_n) < 1e-9
+            && rel(r.mean_power_w, shot.mean_power_w) < 1e-9
+    );
+    assert!((r.stability.max_floquet_modulus - shot.stability.max_floquet_modulus).abs() < 1e-6);
+    assert!(
+        r.stats.jacobians < 600 && shot.stats.jacobians > 700,
+        "{} vs {}",
+        r.stats.jacobians,
+        shot.stats.jacobians
+    );
     let steps = p.numerics.steps_per_cycle;
     let predictor = flapopt::integrate::periodic::PREDICTOR_CYCLES;
     let coarse = flapopt::integrate::periodic::predictor_steps(steps);
@@ -386,10 +401,10 @@ fn cold_benchmark_takes_at_most_two_newton_iterations_per_step() {
     let per_step = s.newton_iterations as f64 / s.steps as f64;
     eprintln!("{s:?}: {per_step:.3} iterations per step");
     assert!(per_step <= 2.0, "{per_step}");
-    // Two monodromy cycles of the half-period map, 201 tangents each (one
-    // steering, one on the orbit), plus the few step matrices the other
+    // A steering monodromy cycle of 401 tangents and the orbit's own of 200
+    // (its second half mirrored), plus the few step matrices the other
     // cycles rebuild.
-    assert!((402..700).contains(&s.jacobians), "{}", s.jacobians);
+    assert!((601..900).contains(&s.jacobians), "{}", s.jacobians);
     assert!(r.stability.monodromy_offset <= flapopt::integrate::periodic::FLOQUET_OFFSET);
 }
 

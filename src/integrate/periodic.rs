@@ -3,7 +3,7 @@
 //! (angles in rad, rates divided by 2πf, u divided by R), to
 //! ‖Φ(X) − X‖∞ ≤ tol.
 //!
-//! Three solvers ([`Acceleration`]), all integrating the same equations with
+//! Four solvers ([`Acceleration`]), all integrating the same equations with
 //! the same Newmark steps (only the start state of each cycle differs; the
 //! shooting's predictor cycles excepted, see below):
 //!
@@ -41,8 +41,20 @@
 //!   reported stability is that of the converged orbit to that distance; a
 //!   cycle on a symmetric orbit takes its second half's partial derivatives
 //!   from its first half mirrored ([`MIRROR_LIMIT`]).
-//!   When Newton stalls the search falls back to Anderson mixing from the
-//!   best state reached.
+//! - `half-period`: where the equations have the half-period symmetry
+//!   ([`Dynamics::half_period_reflection`], R) and a cycle an even number
+//!   of steps, `shooting` that first solves the half-period map
+//!   Ψ(X) = R X(T/2) = X instead, by the same Newton iteration on half
+//!   cycles (∂Ψ/∂X = R T_h, T_h the first half's transition matrix): the
+//!   cycle map is Φ = Ψ ∘ Ψ for every state, so a fixed point of Ψ is a
+//!   symmetric periodic orbit, its full cycle is the first half followed by
+//!   the second marched from Ψ(X) and reflected, and its monodromy is
+//!   (R T_h)² (`Search::unfold`). That answer is kept when it converges on
+//!   a stable orbit; otherwise (an unstable symmetric orbit, where an
+//!   asymmetric one may attract the wing, or no convergence) the shooting
+//!   on Φ runs from the same prediction, as `shooting` would.
+//!   In both, when Newton stalls the search falls back to Anderson mixing
+//!   from the best state reached.
 //! - `anderson`: Anderson mixing of the cycle-start states ([`super::anderson`]).
 //! - `none`: plain marching, cycle after cycle.
 //!
@@ -470,7 +482,12 @@ impl<M: Dynamics> Search<'_, M> {
                     },
                     None => best,
                 };
-                return Ok(Ok(self.done(best, Acceleration::Shooting)));
+                let solver = if self.half.is_some() {
+                    Acceleration::HalfPeriod
+                } else {
+                    Acceleration::Shooting
+                };
+                return Ok(Ok(self.done(best, solver)));
             }
             if failures >= NEWTON_FAILURES {
                 return Ok(Err(best.g));
@@ -643,6 +660,7 @@ impl<M: Dynamics> Search<'_, M> {
         let r = self
             .model
             .half_period_reflection()
+            .filter(|_| self.set.acceleration == Acceleration::HalfPeriod)
             .filter(|_| self.set.steps_per_cycle.is_multiple_of(2));
         if r.is_some() {
             self.half = r;
@@ -839,7 +857,7 @@ pub fn steady_state_from<M: Dynamics>(
     match set.acceleration {
         Acceleration::None => search.mix(x, false),
         Acceleration::Anderson => search.mix(x, true),
-        Acceleration::Shooting => {
+        Acceleration::Shooting | Acceleration::HalfPeriod => {
             // A warm start has no predictor, so one attempt; from rest,
             // one per predictor. Then Anderson mixing from the best state
             // an attempt handed over, else the last attempt's error.

@@ -337,7 +337,7 @@ fn round(
     let steps = first_steps(&first);
     let fallbacks: &[Acceleration] = match set.acceleration {
         _ if steps.is_none() => &[],
-        Acceleration::Shooting => &[Acceleration::Anderson, Acceleration::None],
+        Acceleration::Shooting | Acceleration::HalfPeriod => &[Acceleration::Anderson, Acceleration::None],
         Acceleration::Anderson => &[Acceleration::None],
         Acceleration::None if start.is_some() => &[Acceleration::None],
         Acceleration::None => &[],
