@@ -183,6 +183,85 @@ fn nano_hummingbird_optimum() {
     );
 }
 
+/// README *Vehicles*: the Nano Hummingbird optimum's verdict turns on the
+/// last bit of k_α (one ulp up, the 400-step search ends on an unstable
+/// 400-step state instead of being refined to 800 steps), and along the
+/// lift-constraint ridge a design 1.5 % better, stable at 800 steps, lies
+/// beyond the axis-aligned ±1 % steps the local check tries.
+#[test]
+fn nano_hummingbird_verdict_turns_on_one_ulp_and_a_better_design_lies_along_the_ridge() {
+    let at = |k_alpha: f64, k_phi: f64, amplitude_deg: f64| {
+        let d = Reported {
+            file: Some("nano_hummingbird.toml"),
+            k_alpha,
+            k_phi,
+            amplitude_deg,
+        };
+        let (_, design, params) = load(&d);
+        let r = simulate(&params).expect("simulates");
+        let (pl, feasible) = assess(&design, &r);
+        (pl, feasible, r)
+    };
+    let (k_phi, amplitude) = (0.01582155750236378, 52.57851420309704);
+    let (pl, feasible, r) = at(0.0013076015668073175, k_phi, amplitude);
+    assert!(feasible && r.stats.steps_per_cycle == 800, "{:?}", r.stats);
+    let (pl_up, feasible_up, up) = at(0.0013076015668073175_f64.next_up(), k_phi, amplitude);
+    assert!(
+        !feasible_up && up.stats.steps_per_cycle == 400,
+        "{:?}",
+        up.stats
+    );
+    near(
+        "one ulp up: |mu|",
+        up.stability.max_floquet_modulus,
+        1.302,
+        1.5e-3,
+    );
+    near("one ulp up: PL", pl_up, pl, 2e-4);
+    let (better, feasible_b, b) = at(
+        0.0012993838131455794,
+        0.012608367330328468,
+        49.12148699235106,
+    );
+    assert!(
+        feasible_b && b.stats.steps_per_cycle == 800,
+        "{:?}",
+        b.stats
+    );
+    near("ridge design: PL", better, 0.1465, 5e-4);
+    near("ridge design over the optimum", better / pl, 1.015, 1e-3);
+    near(
+        "ridge design: |mu|",
+        b.stability.max_floquet_modulus,
+        0.587,
+        2e-3,
+    );
+}
+
+/// README *Vehicles*: the RoboBee file's global run depends on the seed:
+/// seed 3 ends on the reported optimum (PL 0.273), seed 2 at 0.254, 7 %
+/// below, with k_φ on the box's upper bound.
+#[test]
+fn robobee_answer_depends_on_the_seed() {
+    let (problem, design, _) = load(&ROBOBEE_OPTIMUM);
+    let o = problem.optimize.as_ref().expect("an [optimize] section");
+    for (seed, quoted) in [(2, 0.254), (3, 0.273)] {
+        let settings = flapopt::Settings {
+            start: design.start(),
+            method: o.method.expect("the file's method"),
+            budget: o.budget.expect("the file's budget"),
+            seed,
+            ..flapopt::Settings::default()
+        };
+        let run = flapopt::optimize(&design, &settings, None).expect("valid settings");
+        let pl = run
+            .best_record()
+            .and_then(|b| b.objective())
+            .expect("a feasible design");
+        near(&format!("RoboBee seed {seed}: PL"), pl, quoted, 2e-3);
+    }
+}
+
 #[test]
 fn robobee_optimum() {
     assert_vehicle(
