@@ -186,8 +186,8 @@ fn nano_hummingbird_optimum() {
 /// README *Vehicles*: the Nano Hummingbird optimum's verdict turns on the
 /// last bit of k_α (one ulp up, the 400-step search ends on an unstable
 /// 400-step state instead of being refined to 800 steps), and along the
-/// lift-constraint ridge a design 1.5 % better, stable at 800 steps, lies
-/// beyond the axis-aligned ±1 % steps the local check tries.
+/// lift-constraint ridge designs 1.5 % and 2.6 % better, stable at 800
+/// steps, lie beyond the axis-aligned ±1 % steps the local check tries.
 #[test]
 fn nano_hummingbird_verdict_turns_on_one_ulp_and_a_better_design_lies_along_the_ridge() {
     let at = |k_alpha: f64, k_phi: f64, amplitude_deg: f64| {
@@ -234,6 +234,25 @@ fn nano_hummingbird_verdict_turns_on_one_ulp_and_a_better_design_lies_along_the_
         "ridge design: |mu|",
         b.stability.max_floquet_modulus,
         0.587,
+        2e-3,
+    );
+    // Farther along the ridge: the best design of an 800-step run (seed 2),
+    // feasible and stable at the file's numerics too (refined to 800).
+    let (far, feasible_f, f) = at(
+        0.0012928791469020101,
+        0.009989129035346739,
+        45.62533552962851,
+    );
+    assert!(
+        feasible_f && f.stats.steps_per_cycle == 800,
+        "{:?}",
+        f.stats
+    );
+    near("farther: PL over the optimum", far / pl, 1.026, 1e-3);
+    near(
+        "farther: |mu|",
+        f.stability.max_floquet_modulus,
+        0.626,
         2e-3,
     );
 }
