@@ -218,43 +218,46 @@ fn nano_hummingbird_verdict_turns_on_one_ulp_and_a_better_design_lies_along_the_
         1.5e-3,
     );
     near("one ulp up: PL", pl_up, pl, 2e-4);
-    let (better, feasible_b, b) = at(
-        0.0012993838131455794,
-        0.012608367330328468,
-        49.12148699235106,
-    );
-    assert!(
-        feasible_b && b.stats.steps_per_cycle == 800,
-        "{:?}",
-        b.stats
-    );
-    near("ridge design: PL", better, 0.1465, 5e-4);
-    near("ridge design over the optimum", better / pl, 1.015, 1e-3);
-    near(
-        "ridge design: |mu|",
-        b.stability.max_floquet_modulus,
-        0.587,
-        2e-3,
-    );
-    // Farther along the ridge: the best design of an 800-step run (seed 2),
-    // feasible and stable at the file's numerics too (refined to 800).
-    let (far, feasible_f, f) = at(
-        0.0012928791469020101,
-        0.009989129035346739,
-        45.62533552962851,
-    );
-    assert!(
-        feasible_f && f.stats.steps_per_cycle == 800,
-        "{:?}",
-        f.stats
-    );
-    near("farther: PL over the optimum", far / pl, 1.026, 1e-3);
-    near(
-        "farther: |mu|",
-        f.stability.max_floquet_modulus,
-        0.626,
-        2e-3,
-    );
+    // Along the ridge: the best design of a `half-period` run, and farther
+    // the best of an 800-step run (seed 2); both feasible and stable at the
+    // file's numerics (refined to 800 steps). PL, PL over the optimum's, |μ|.
+    let ridge = [
+        (
+            (
+                0.0012993838131455794,
+                0.012608367330328468,
+                49.12148699235106,
+            ),
+            (0.1465, 1.015),
+            0.587,
+        ),
+        (
+            (
+                0.0012928791469020101,
+                0.009989129035346739,
+                45.62533552962851,
+            ),
+            (0.1481, 1.026),
+            0.626,
+        ),
+    ];
+    for ((k_alpha, k_phi, amplitude), (quoted, gain), mu) in ridge {
+        let (better, feasible, b) = at(k_alpha, k_phi, amplitude);
+        assert!(feasible && b.stats.steps_per_cycle == 800, "{:?}", b.stats);
+        near(&format!("{k_phi}: PL"), better, quoted, 5e-4);
+        near(
+            &format!("{k_phi}: PL over the optimum"),
+            better / pl,
+            gain,
+            1e-3,
+        );
+        near(
+            &format!("{k_phi}: |mu|"),
+            b.stability.max_floquet_modulus,
+            mu,
+            2e-3,
+        );
+    }
 }
 
 /// README *Vehicles*: the RoboBee file's global run depends on the seed:
