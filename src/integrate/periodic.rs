@@ -268,7 +268,7 @@ struct Search<'a, M> {
     /// Whether the shooting (not the predictor or the fallback) is running.
     shooting: bool,
     /// The reflection signs r while the shooting runs on the half-period
-    /// map Ψ(X) = R X(T/2) ([`Search::shoot_half`]).
+    /// map Ψ(X) = R X(T/2) ([`Search::predict_and_shoot`], [`Search::unfold`]).
     half: Option<DofVec>,
 }
 
@@ -628,6 +628,14 @@ impl<M: Dynamics> Search<'_, M> {
         Ok(x)
     }
 
+    /// Forget the last shooting's cycle, step data and monodromy (another
+    /// attempt, or another map, starts afresh).
+    fn forget(&mut self) {
+        (self.reference, self.exact) = (None, None);
+        self.local.clear();
+        self.matrices.clear();
+    }
+
     /// Predictor cycles with Newmark's γ (none on a warm start), then Newton
     /// shooting, with the search's shooting state reset first.
     fn predict_and_shoot(
@@ -636,9 +644,7 @@ impl<M: Dynamics> Search<'_, M> {
         warm: bool,
         gamma: f64,
     ) -> Result<Result<Periodic, DVector<f64>>, PeriodicError> {
-        (self.reference, self.exact) = (None, None);
-        self.local.clear();
-        self.matrices.clear();
+        self.forget();
         let predictor = if warm { 0 } else { PREDICTOR_CYCLES };
         let full = self.set.steps_per_cycle;
         let coarse = predictor_steps(full);
@@ -675,9 +681,7 @@ impl<M: Dynamics> Search<'_, M> {
                     return Ok(Ok(p));
                 }
             }
-            (self.reference, self.exact) = (None, None);
-            self.local.clear();
-            self.matrices.clear();
+            self.forget();
         }
         let shot = self.shoot(x);
         self.shooting = false;
