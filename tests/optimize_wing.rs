@@ -192,3 +192,37 @@ fn nelder_mead_on_the_wing() {
 fn pso_on_the_wing() {
     check(Method::Pso, 0.02);
 }
+
+#[test]
+fn the_sensitivity_study_takes_no_step_out_of_a_bound() {
+    // The RoboBee file's optimum sits at the amplitude's lower bound with a
+    // normalised coordinate a few ulps above 0: its −10 % step, cut to the
+    // box, moved the amplitude by ~1e-15 and was reported as a step that
+    // "raises PL" (+0.00000). On a bound (within ON_BOUND, the bound
+    // report's own test) the step is 0 and not simulated; one coordinate
+    // farther away it is a real step, simulated like any other.
+    let design = design();
+    let amplitude = 1;
+    let pl = |x: &[f64]| design.evaluate(x).expect("simulates").objective;
+    for (u, on_bound) in [(0.0, true), (1e-12, true), (2e-3, false)] {
+        let x = [0.8, u];
+        let s = &design.sensitivity(&x, pl(&x))[amplitude];
+        assert_eq!(s.variable, "amplitude_deg");
+        if on_bound {
+            assert_eq!((s.delta_pl_down, s.min_constraint_down), (Some(0.0), None));
+            assert!(s.better_steps().iter().all(|b| b.factor > 1.0), "{s:?}");
+        } else {
+            // The step cut to the box: down to the bound itself.
+            let want = pl(&[0.8, 0.0]) - pl(&x);
+            let got = s.delta_pl_down.expect("simulated");
+            assert!((got - want).abs() <= 1e-12, "{got} against {want}");
+            assert!(s.min_constraint_down.is_some(), "{s:?}");
+        }
+        // The up step is simulated either way: 1.1 × the amplitude.
+        let v = design.to_physical(&x)[amplitude];
+        let up = design.variables()[amplitude].1.to_unit(1.1 * v);
+        let want = pl(&[0.8, up]) - pl(&x);
+        let got = s.delta_pl_up.expect("simulated");
+        assert!((got - want).abs() <= 1e-12, "{got} against {want}");
+    }
+}

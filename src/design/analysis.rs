@@ -14,7 +14,8 @@
 //! variables fixed: ΔPL₊ = PL(1.1 v) − PL(v) and ΔPL₋ = PL(0.9 v) − PL(v),
 //! with the lift constraint's value there, so the user sees which spring
 //! needs a tight tolerance and whether a 10 % error breaks the constraint.
-//! At a bound the step out of the box is 0 (and reported as such). A step
+//! On a bound (within [`ON_BOUND`], as for the bound report) the step out
+//! of the box is 0, not simulated, and reported as such. A step
 //! that keeps every constraint and raises PL ([`Sensitivity::better_steps`])
 //! shows the reported point is no local optimum: the optimizer stopped short.
 
@@ -50,7 +51,8 @@ pub struct Sensitivity {
     pub delta_pl_up: Option<f64>,
     /// PL(0.9 v) − PL(v).
     pub delta_pl_down: Option<f64>,
-    /// Smallest constraint value g at 1.1 v and 0.9 v (< 0: infeasible).
+    /// Smallest constraint value g at 1.1 v and 0.9 v (< 0: infeasible;
+    /// None with a ΔPL of 0: no step, the variable is on that bound).
     pub min_constraint_up: Option<f64>,
     pub min_constraint_down: Option<f64>,
 }
@@ -127,30 +129,28 @@ impl WingDesign {
     /// `pl` (2n simulations, in parallel).
     pub fn sensitivity(&self, x: &[f64], pl: f64) -> Vec<Sensitivity> {
         let physical = self.to_physical(x);
-        let moved = |i: usize, factor: f64| {
+        // The step cut to the box; None when that leaves less than ON_BOUND
+        // of it (the variable is on that bound, as `on_bounds` says): a
+        // step of ~0 would only measure the last digits of PL.
+        let moved = |i: usize, factor: f64| -> Option<Vec<f64>> {
             let (_, spec) = &self.variables()[i];
             let mut y = x.to_vec();
             y[i] = spec
                 .to_unit((physical[i] * factor).clamp(spec.min, spec.max))
                 .clamp(0.0, 1.0);
-            y
+            ((y[i] - x[i]).abs() > ON_BOUND).then_some(y)
         };
         let n = x.len();
-        let points: Vec<Vec<f64>> = (0..n)
+        let points: Vec<Option<Vec<f64>>> = (0..n)
             .flat_map(|i| [moved(i, 1.0 + STEP), moved(i, 1.0 - STEP)])
             .collect();
         let outcomes: Vec<Option<Evaluation>> = points
             .par_iter()
-            .map(|y| {
-                if y == x {
-                    return None; // no step out of the box
-                }
-                self.evaluate(y).ok()
-            })
+            .map(|y| self.evaluate(y.as_ref()?).ok())
             .collect();
         let delta = |k: usize| -> (Option<f64>, Option<f64>) {
-            if points[k] == x {
-                return (Some(0.0), None);
+            if points[k].is_none() {
+                return (Some(0.0), None); // no step out of the box
             }
             let e = outcomes[k].as_ref();
             (

@@ -339,7 +339,9 @@ fn analysis_text(t: &mut String, report: &OptimizeReport<'_>) {
         );
         let fmt = |d: Option<f64>, g: Option<f64>| match (d, g) {
             (Some(d), Some(g)) if g < 0.0 => format!("{d:+.5} (infeasible, g = {g:.3})"),
-            (Some(d), _) => format!("{d:+.5}"),
+            (Some(d), Some(_)) => format!("{d:+.5}"),
+            // Not simulated: the step would leave the box (`sensitivity`).
+            (Some(_), None) => "0 (on the bound)".to_string(),
             (None, _) => "failed".to_string(),
         };
         for s in &report.sensitivity {
