@@ -141,3 +141,42 @@ proptest! {
         }
     }
 }
+
+/// Absurd but accepted stiffnesses finish (nalgebra's SVD used to iterate
+/// for ever on the Newton matrix of k_α = 1e300 N·m/rad: minutes, then
+/// killed) and answer with a typed error or a result whose stability
+/// verdict is what its multipliers say: "UNKNOWN" exactly when none could
+/// be computed, "stable" only when every one but the in-plane pair is
+/// inside the unit circle.
+#[test]
+fn absurd_stiffnesses_finish_with_an_honest_verdict() {
+    for set in [
+        "hinge.k_alpha_nm_per_rad=1e300",
+        "thorax.k_phi_nm_per_rad=1e300",
+        "hinge.k_alpha_nm_per_rad=1e-300",
+    ] {
+        let sets = [set, "numerics.strips=8", "numerics.steps_per_cycle=80"];
+        let problem = ProblemFile::from_toml(BENCHMARK, "p", &parse_overrides(&sets).unwrap())
+            .expect("accepted");
+        match simulate(&problem.params) {
+            Ok(r) => {
+                let st = &r.stability;
+                let verdict = st.verdict();
+                assert_eq!(
+                    verdict == "UNKNOWN",
+                    st.multipliers.is_empty(),
+                    "{set}: {st:?}"
+                );
+                assert_eq!(
+                    verdict == "stable",
+                    st.max_floquet_modulus < 1.0,
+                    "{set}: {st:?}"
+                );
+            }
+            Err(e) => {
+                let msg = e.to_string();
+                assert!(!msg.is_empty() && !msg.contains('\n'), "{set}: {msg:?}");
+            }
+        }
+    }
+}

@@ -9,8 +9,8 @@
 //! (|v_u|² + |v_u̇|²)/‖v‖², together with its complex conjugate (or, when
 //! real, the next-largest share). Its modulus is reported apart
 //! (`in_plane_modulus`) and `stable` is decided by the others. The
-//! eigenvectors come from inverse iteration on the eigenvalues of
-//! nalgebra's Schur-based `complex_eigenvalues`.
+//! eigenvalues come from nalgebra's real Schur form ([`super::dense`],
+//! bounded iterations), the eigenvectors from inverse iteration on them.
 
 use nalgebra::{Complex, DMatrix, DVector};
 use serde::Serialize;
@@ -54,6 +54,20 @@ impl Default for Stability {
     }
 }
 
+impl Stability {
+    /// The verdict in a word: "stable", "UNSTABLE", or "UNKNOWN" when no
+    /// multipliers could be computed (no monodromy, or one that could not
+    /// be decomposed; `stable` is then false, so `require_stable` rejects
+    /// the design).
+    pub fn verdict(&self) -> &'static str {
+        match (self.stable, self.multipliers.is_empty()) {
+            (true, _) => "stable",
+            (false, false) => "UNSTABLE",
+            (false, true) => "UNKNOWN",
+        }
+    }
+}
+
 /// The rule of a recorded result read back (this code has only one).
 fn rule() -> &'static str {
     RULE
@@ -91,12 +105,13 @@ fn in_plane_share(v: &DVector<Complex<f64>>) -> f64 {
     }
 }
 
-/// Floquet analysis of the scaled monodromy matrix `m` (X = (w, ẇ)).
+/// Floquet analysis of the scaled monodromy matrix `m` (X = (w, ẇ)); the
+/// default (no multipliers, not stable) when its eigenvalues cannot be
+/// computed (a non-finite entry, or no convergence).
 pub fn analyse(m: &DMatrix<f64>) -> Stability {
-    if m.iter().any(|v| !v.is_finite()) {
+    let Some(mut mu) = super::dense::eigenvalues(m) else {
         return Stability::default();
-    }
-    let mut mu: Vec<Complex<f64>> = m.complex_eigenvalues().iter().copied().collect();
+    };
     mu.sort_by(|a, b| b.norm().total_cmp(&a.norm()));
     let mc = m.map(|v| Complex::new(v, 0.0));
     let shares: Vec<f64> = mu

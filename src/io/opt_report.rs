@@ -236,11 +236,7 @@ pub fn optimize_text(origin: &str, report: &OptimizeReport<'_>) -> String {
                 qty(r.mean_power_w, "W"),
                 qty(r.mean_positive_power_w, "W"),
                 qty(p.lift_per_power_n_per_w.unwrap_or(f64::NAN), "N/W"),
-                if r.stability.stable {
-                    "stable"
-                } else {
-                    "UNSTABLE"
-                },
+                r.stability.verdict(),
                 r.stability.max_floquet_modulus
             );
         }

@@ -205,7 +205,7 @@ pub fn simulate_text(origin: &str, r: &SimResult) -> String {
     let _ = writeln!(
         t,
         "  stability                 {} (largest Floquet multiplier |μ| {:.4}; in-plane u pair |μ| {:.6}, excluded)",
-        if st.stable { "stable" } else { "UNSTABLE" },
+        st.verdict(),
         st.max_floquet_modulus,
         st.in_plane_modulus
     );

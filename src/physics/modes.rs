@@ -38,7 +38,12 @@ pub fn modes_at_rest(model: &Model) -> Option<Vec<Mode>> {
     let l_inv = l.l().try_inverse()?;
     let a = &l_inv * k * l_inv.transpose();
     let a = (&a + a.transpose()) * 0.5;
-    let eig = SymmetricEigen::new(a);
+    // Bounded iterations: `SymmetricEigen::new` would iterate for ever on
+    // a matrix it cannot reduce (as `integrate::dense` explains).
+    if a.iter().any(|v| !v.is_finite()) {
+        return None;
+    }
+    let eig = SymmetricEigen::try_new(a, f64::EPSILON, 10_000)?;
     let mut out = Vec::with_capacity(n);
     for (i, &lambda) in eig.eigenvalues.iter().enumerate() {
         if !lambda.is_finite() {

@@ -1,0 +1,63 @@
+//! The two dense decompositions the periodic search needs, with a bounded
+//! number of iterations: nalgebra's `svd` and `complex_eigenvalues` iterate
+//! until they converge, which a matrix with a non-finite entry, or one
+//! spanning too many orders of magnitude, never does (a simulation with
+//! k_α = 1e300 N·m/rad hung in `svd` for minutes). Here such a matrix gives
+//! `None`, and the caller treats it as a failed Newton matrix or an unknown
+//! stability verdict.
+
+use nalgebra::{Complex, DMatrix, Dyn, SVD};
+
+/// The most QR sweeps either decomposition may take: a 14 × 14 matrix
+/// converges in a few dozen; this many means it will not.
+pub const MAX_ITERATIONS: usize = 10_000;
+
+/// The SVD of `m` (both singular-vector sets), or `None`.
+pub fn svd(m: &DMatrix<f64>) -> Option<SVD<f64, Dyn, Dyn>> {
+    finite(m)?
+        .clone()
+        .try_svd(true, true, f64::EPSILON, MAX_ITERATIONS)
+}
+
+/// The eigenvalues of the square matrix `m` (from its real Schur form), or
+/// `None`.
+pub fn eigenvalues(m: &DMatrix<f64>) -> Option<Vec<Complex<f64>>> {
+    let schur = finite(m)?.clone().try_schur(f64::EPSILON, MAX_ITERATIONS)?;
+    Some(schur.complex_eigenvalues().iter().copied().collect())
+}
+
+fn finite(m: &DMatrix<f64>) -> Option<&DMatrix<f64>> {
+    m.iter().all(|v| v.is_finite()).then_some(m)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_non_finite_matrix_has_no_decomposition() {
+        let mut m = DMatrix::<f64>::identity(3, 3);
+        m[(1, 2)] = f64::INFINITY;
+        assert!(svd(&m).is_none());
+        assert!(eigenvalues(&m).is_none());
+        m[(1, 2)] = f64::NAN;
+        assert!(svd(&m).is_none());
+        assert!(eigenvalues(&m).is_none());
+    }
+
+    /// A rotation by θ scaled by r: singular values r, r and eigenvalues
+    /// r e^{±iθ} (analytic).
+    #[test]
+    fn a_scaled_rotation_decomposes_exactly() {
+        let (r, t) = (2.5_f64, 0.7_f64);
+        let m = DMatrix::from_row_slice(2, 2, &[r * t.cos(), -r * t.sin(), r * t.sin(), r * t.cos()]);
+        let s = svd(&m).expect("converges");
+        assert!(s.singular_values.iter().all(|v| (v - r).abs() < 1e-14));
+        let mut mu = eigenvalues(&m).expect("converges");
+        mu.sort_by(|a, b| a.im.total_cmp(&b.im));
+        let want = [Complex::from_polar(r, -t), Complex::from_polar(r, t)];
+        for (got, want) in mu.iter().zip(want) {
+            assert!((got - want).norm() < 1e-14, "{got} against {want}");
+        }
+    }
+}
