@@ -12,15 +12,17 @@ use nalgebra::{Complex, DMatrix, Dyn, SVD};
 /// converges in a few dozen; this many means it will not.
 pub const MAX_ITERATIONS: usize = 10_000;
 
-/// The SVD of `m` (both singular-vector sets), or `None`.
+/// The SVD of `m` (both singular-vector sets), or `None`. The same
+/// tolerance as nalgebra's `svd` (5 ε), so a matrix it reduces gives the
+/// same result to the bit.
 pub fn svd(m: &DMatrix<f64>) -> Option<SVD<f64, Dyn, Dyn>> {
     finite(m)?
         .clone()
-        .try_svd(true, true, f64::EPSILON, MAX_ITERATIONS)
+        .try_svd(true, true, 5.0 * f64::EPSILON, MAX_ITERATIONS)
 }
 
-/// The eigenvalues of the square matrix `m` (from its real Schur form), or
-/// `None`.
+/// The eigenvalues of the square matrix `m` (from its real Schur form, with
+/// the tolerance of nalgebra's `complex_eigenvalues`), or `None`.
 pub fn eigenvalues(m: &DMatrix<f64>) -> Option<Vec<Complex<f64>>> {
     let schur = finite(m)?.clone().try_schur(f64::EPSILON, MAX_ITERATIONS)?;
     Some(schur.complex_eigenvalues().iter().copied().collect())
@@ -43,6 +45,29 @@ mod tests {
         m[(1, 2)] = f64::NAN;
         assert!(svd(&m).is_none());
         assert!(eigenvalues(&m).is_none());
+    }
+
+    /// Where nalgebra's unbounded iterations converge, the bounded ones give
+    /// the same numbers to the bit (the periodic search's path must not
+    /// move): 14 × 14 matrices like a monodromy minus I, seeded.
+    #[test]
+    fn bounded_iterations_change_no_bit_where_nalgebra_converges() {
+        let mut state = 0x2545_f491_4f6c_dd1d_u64;
+        let mut next = move || {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            (state >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+        };
+        for _ in 0..20 {
+            let m = DMatrix::from_fn(14, 14, |_, _| next() * 10f64.powf(6.0 * next()));
+            let (a, b) = (svd(&m).expect("converges"), m.clone().svd(true, true));
+            assert_eq!(a.singular_values, b.singular_values);
+            assert_eq!((a.u, a.v_t), (b.u, b.v_t));
+            let mu = eigenvalues(&m).expect("converges");
+            let want: Vec<Complex<f64>> = m.complex_eigenvalues().iter().copied().collect();
+            assert_eq!(mu, want);
+        }
     }
 
     /// A rotation by θ scaled by r: singular values r, r and eigenvalues
