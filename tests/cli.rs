@@ -389,6 +389,24 @@ fn bad_design_input_is_one_line() {
             vec!["'-1' for '--seed <N>'", "[0, 18446744073709551615]"],
         ),
         (
+            vec!["--seeds".to_string(), "0".to_string()],
+            vec!["--seeds = 0", "an integer in [1, 1000]"],
+        ),
+        (
+            vec!["--seeds".to_string(), "1001".to_string()],
+            vec!["--seeds = 1001", "an integer in [1, 1000]"],
+        ),
+        (
+            vec!["--seeds".to_string(), "two".to_string()],
+            vec!["'two' for '--seeds <N>'", "an integer in [1, 1000]"],
+        ),
+        (
+            ["--seed", "18446744073709551615", "--seeds", "2"]
+                .map(String::from)
+                .to_vec(),
+            vec!["--seeds = 2", "would pass 18446744073709551615"],
+        ),
+        (
             vec!["--threads".to_string(), "two".to_string()],
             vec![
                 "'two' for '--threads <N>'",

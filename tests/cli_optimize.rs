@@ -173,3 +173,54 @@ fn a_point_short_of_a_local_optimum_is_flagged() {
     let text = optimize(&args).stdout;
     assert!(text.contains("not a local optimum: "), "{text}");
 }
+
+#[test]
+fn several_seeds_report_the_best_of_the_single_seed_runs() {
+    // Reference: the same optimisation run seed by seed (each run is
+    // deterministic per seed, so every figure must match to the bit).
+    let common = ["--method", "pso", "--min-lift", "0.005"];
+    let single: Vec<serde_json::Value> = (4..7)
+        .map(|seed| {
+            let seed = seed.to_string();
+            let mut args = common.to_vec();
+            args.extend(["--seed", &seed]);
+            json(&args)
+        })
+        .collect();
+    let pl = |v: &serde_json::Value| v["best"]["lift_per_power_n_per_w"].as_f64();
+    let mut args = common.to_vec();
+    args.extend(["--seed", "4", "--seeds", "3"]);
+    let v = json(&args);
+    let runs = v["seeds"]["runs"].as_array().expect("seeds.runs");
+    assert_eq!(runs.len(), 3);
+    let pls: Vec<f64> = single.iter().map(|s| pl(s).expect("feasible")).collect();
+    let top = pls.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+    let best = pls.iter().position(|&p| p == top).expect("a best");
+    for (k, (row, s)) in runs.iter().zip(&single).enumerate() {
+        assert_eq!(row["seed"], 4 + k as u64);
+        assert_eq!(
+            row["lift_per_power_n_per_w"].as_f64(),
+            pl(s),
+            "seed {}",
+            4 + k
+        );
+        assert_eq!(row["variables"], s["best"]["variables"]);
+        let margin = row["margin_to_best"].as_f64().expect("margin");
+        assert!((margin - (top - pls[k]) / top).abs() < 1e-15, "{margin}");
+    }
+    // The reported answer is the best seed's whole report.
+    assert_eq!(v["seeds"]["best_seed"], 4 + best as u64);
+    assert_eq!(v["seed"], 4 + best as u64);
+    assert_eq!(v["best"], single[best]["best"]);
+    let agreeing = pls.iter().filter(|&&p| (top - p) / top <= 0.01).count();
+    assert_eq!(v["seeds"]["agreeing"], agreeing);
+    let text = optimize(&args).stdout;
+    assert!(
+        text.contains(&format!(
+            "seeds: {agreeing} of 3 runs end within 1 % of the best PL"
+        )),
+        "{text}"
+    );
+    // Without --seeds there is no seeds object.
+    assert!(single[0].get("seeds").is_none());
+}

@@ -261,27 +261,49 @@ fn nano_hummingbird_verdict_turns_on_one_ulp_and_a_better_design_lies_along_the_
 }
 
 /// README *Vehicles*: the RoboBee file's global run depends on the seed:
-/// seed 3 ends on the reported optimum (PL 0.273), seed 2 at 0.254, 7 %
-/// below, with k_φ on the box's upper bound.
+/// `flapopt optimize problems/robobee.toml --seeds 5` reports seeds 1, 3
+/// and 5 on the optimum (PL 0.273) and seeds 2 and 4 at 0.254, 7 % below
+/// (k_φ on the box's upper bound, and 9.06e-5): 3 of 5 agree.
 #[test]
 fn robobee_answer_depends_on_the_seed() {
-    let (problem, design, _) = load(&ROBOBEE_OPTIMUM);
-    let o = problem.optimize.as_ref().expect("an [optimize] section");
-    for (seed, quoted) in [(2, 0.254), (3, 0.273)] {
-        let settings = flapopt::Settings {
-            start: design.start(),
-            method: o.method.expect("the file's method"),
-            budget: o.budget.expect("the file's budget"),
-            seed,
-            ..flapopt::Settings::default()
-        };
-        let run = flapopt::optimize(&design, &settings, None).expect("valid settings");
-        let pl = run
-            .best_record()
-            .and_then(|b| b.objective())
-            .expect("a feasible design");
-        near(&format!("RoboBee seed {seed}: PL"), pl, quoted, 2e-3);
+    let file = Path::new(env!("CARGO_MANIFEST_DIR")).join("problems/robobee.toml");
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_flapopt"))
+        .args(["optimize", "--seeds", "5", "--format", "json"])
+        .arg(&file)
+        .output()
+        .expect("flapopt runs");
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).expect("JSON");
+    let seeds = &v["seeds"];
+    let quoted = [0.273, 0.254, 0.273, 0.254, 0.273];
+    for (row, quoted) in seeds["runs"].as_array().expect("runs").iter().zip(quoted) {
+        let pl = row["lift_per_power_n_per_w"].as_f64().expect("feasible");
+        near(
+            &format!("RoboBee seed {}: PL", row["seed"]),
+            pl,
+            quoted,
+            2e-3,
+        );
     }
+    let k_phi = |k: usize| seeds["runs"][k]["variables"]["k_phi_nm_per_rad"].as_f64();
+    near(
+        "RoboBee seed 2: k_phi",
+        k_phi(1).expect("k_phi"),
+        3.00e-3,
+        1e-3,
+    );
+    near(
+        "RoboBee seed 4: k_phi",
+        k_phi(3).expect("k_phi"),
+        9.06e-5,
+        1e-3,
+    );
+    assert_eq!(seeds["agreeing"], 3, "{seeds}");
+    assert_eq!(seeds["best_seed"], 1, "{seeds}");
 }
 
 #[test]

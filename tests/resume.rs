@@ -281,3 +281,33 @@ fn ctrl_c_stops_cleanly_and_says_how_to_resume() {
         &["summary.json", "history.csv", "timeseries.csv"],
     );
 }
+
+#[test]
+fn killed_optimize_with_seeds_resumes_to_the_same_result() {
+    // Three seeds × 8 simulations, killed during the second seed's run:
+    // the first seed's evaluations and the second's recorded ones are
+    // reused, and the report (the best seed's, with every seed's row) is
+    // the uninterrupted run's.
+    let args = [
+        "optimize", "--method", "pso", "--seed", "3", "--budget", "8", "--seeds", "3",
+    ];
+    let (whole, cut, before, after) =
+        kill_and_resume("resume-optimize-seeds", &args, "evaluations.jsonl", 9);
+    let total = whole_lines(&whole.join("evaluations.jsonl"));
+    assert_eq!(total.len(), 24);
+    assert!(
+        before.len() > 8 && before.len() < 24,
+        "killed in seed 4: {}",
+        before.len()
+    );
+    let s = stamp(&cut);
+    assert_eq!(s["evaluations_reused"], before.len());
+    assert_eq!(s["evaluations_computed"], 24 - before.len());
+    let set = |l: &[String]| l.iter().cloned().collect::<BTreeSet<_>>();
+    assert_eq!(set(&after), set(&total));
+    same_files(
+        &whole,
+        &cut,
+        &["summary.json", "history.csv", "timeseries.csv"],
+    );
+}

@@ -12,7 +12,7 @@ use super::{CliError, Format, ProblemArgs};
 use crate::design::{RunChoice, WingDesign, BUDGET_RULE, SEED_RULE};
 use crate::io::history::HistoryLog;
 use crate::io::journal::Journal;
-use crate::io::opt_report::{optimize_text, write_optimize_outputs, OptimizeReport};
+use crate::io::opt_report::{optimize_text, write_optimize_outputs, OptimizeReport, SeedsReport};
 use crate::io::output::{timeseries_columns, to_json, write_columns_csv, OutputError};
 use crate::io::timeseries_plot::write_timeseries_pngs;
 use crate::io::vehicle::VehicleReport;
@@ -23,6 +23,8 @@ use super::progress::Progress;
 
 /// What `--min-lift` allows.
 const MIN_LIFT_RULE: &str = "a finite number > 0 (N)";
+/// What `--seeds` allows.
+const SEEDS_RULE: &str = "an integer in [1, 1000]";
 
 #[derive(Debug, Args)]
 pub struct OptimizeArgs {
@@ -32,6 +34,12 @@ pub struct OptimizeArgs {
     #[arg(long, value_name = "N", allow_negative_numbers = true,
           value_parser = super::number::<f64>(MIN_LIFT_RULE))]
     pub min_lift: Option<f64>,
+    /// Run the optimisation N times, with seeds S, S+1, …, S+N−1 (S: --seed
+    /// or the file's), each with the whole budget; report the best answer
+    /// and how many of the N agree with it (within 1 % in PL).
+    #[arg(long, value_name = "N", allow_negative_numbers = true,
+          value_parser = super::number::<usize>(SEEDS_RULE))]
+    pub seeds: Option<usize>,
     #[command(flatten)]
     pub run: RunArgs,
     #[command(flatten)]
@@ -78,40 +86,100 @@ pub(super) fn run(args: &OptimizeArgs, stdout: &mut dyn Write) -> Result<(), Cli
     let choice =
         RunChoice::resolve(problem.optimize.as_ref(), &args.run.choice()).map_err(in_problem)?;
     let settings = settings(&design, &choice)?;
+    let count = args.seeds.unwrap_or(1);
+    if !(1..=1000).contains(&count) {
+        return Err(CliError::Usage(format!(
+            "--seeds = {count}: must be {SEEDS_RULE}"
+        )));
+    }
+    let seeds: Vec<u64> = (0..count as u64)
+        .map_while(|k| settings.seed.checked_add(k))
+        .collect();
+    if seeds.len() < count {
+        return Err(CliError::Usage(format!(
+            "--seeds = {count}: seeds from --seed = {} would pass 18446744073709551615; use a smaller --seed",
+            settings.seed
+        )));
+    }
     let threads = args.control.threads()?;
     // With --out, every finished evaluation goes to the journal (for
     // --resume) and to history.csv at once; history.csv is rewritten whole
     // at the end.
     let (run_dir, log) = match &args.problem.out {
         Some(dir) => {
-            let fingerprint = json!({
+            let mut fingerprint = json!({
                 "problem": &problem,
                 "min_lift_n": args.min_lift,
                 "settings": &settings,
             });
+            if count > 1 {
+                fingerprint["seeds"] = json!(count);
+            }
             let run_dir = RunDir::begin(dir, "optimize", fingerprint, args.control.resume)?;
-            let log = HistoryLog::create(&dir.join("history.csv"), &design)?;
-            (Some(run_dir), Some(log))
+            // Several seeds: history.csv is the reported seed's, written at
+            // the end; the journal keeps every seed's evaluations.
+            let log = match count {
+                1 => Some(HistoryLog::create(&dir.join("history.csv"), &design)?),
+                _ => None,
+            };
+            (Some(run_dir), log)
         }
         None => (None, None),
     };
-    let progress = Progress::new(Some(settings.budget), args.problem.format == Format::Text);
-    let run = Control::pool(threads)?.install(|| {
-        run_logged(
-            &design,
-            &settings,
-            &progress,
-            log.as_ref(),
-            run_dir.as_ref().map(|d| (&d.journal, "")),
-        )
-    });
+    let progress = Progress::new(
+        Some(settings.budget * count),
+        args.problem.format == Format::Text,
+    );
+    let mut runs: Vec<(u64, OptResult)> = Vec::with_capacity(count);
+    for &seed in &seeds {
+        // One seed's evaluations under their own journal id ("" alone).
+        let id = if count == 1 {
+            String::new()
+        } else {
+            format!("seed {seed}")
+        };
+        let settings = Settings {
+            seed,
+            ..settings.clone()
+        };
+        let run = Control::pool(threads)?.install(|| {
+            run_logged(
+                &design,
+                &settings,
+                &progress,
+                log.as_ref(),
+                run_dir.as_ref().map(|d| (&d.journal, id.as_str())),
+            )
+        });
+        let run = match run {
+            Ok(run) => run,
+            Err(e) => {
+                progress.finish();
+                return Err(e);
+            }
+        };
+        let cut = run.stop_reason == StopReason::Interrupted;
+        runs.push((seed, run));
+        if cut {
+            break;
+        }
+    }
     progress.finish();
-    let run = run?;
+    let (seeds_report, best) = SeedsReport::new(&design, &runs);
     // Stopped by Ctrl-C: keep what is done, skip the extra simulations.
-    let stopped = interrupted() && run.stop_reason == StopReason::Interrupted;
+    let stopped = interrupted()
+        && runs
+            .iter()
+            .any(|(_, r)| r.stop_reason == StopReason::Interrupted);
+    let reused: usize = runs.iter().map(|(_, r)| r.reused).sum();
+    let computed: usize = runs.iter().map(|(_, r)| r.evaluations).sum::<usize>() - reused;
+    let (seed, run) = runs.swap_remove(best);
     let mut report = OptimizeReport::new(&design, &run, &choice, &problem, design.constraints());
-    report.seed = settings.seed;
+    report.seed = seed;
     report.threads = threads;
+    if count > 1 {
+        report.seeds = Some(seeds_report);
+    }
     if !stopped {
         report = Control::pool(threads)?.install(|| report.with_sensitivity(&design, &run));
     }
@@ -155,19 +223,15 @@ pub(super) fn run(args: &OptimizeArgs, stdout: &mut dyn Write) -> Result<(), Cli
     if let Some(d) = run_dir {
         let dir = d.dir.display().to_string();
         let kept = d.journal.recorded() + d.journal.appended();
-        d.finish(!stopped, run.reused)?;
+        d.finish(!stopped, reused)?;
         if stopped {
             return Err(interruption(format!(
-                "{kept} evaluations kept in {dir} (summary.json of the first {} written)",
+                "{kept} evaluations kept in {dir} (summary.json of seed {seed}'s first {} written)",
                 run.evaluations
             )));
         }
-        if run.reused > 0 {
-            eprintln!(
-                "resumed: {} evaluations reused, {} computed",
-                run.reused,
-                run.evaluations - run.reused
-            );
+        if reused > 0 {
+            eprintln!("resumed: {reused} evaluations reused, {computed} computed");
         }
     }
     let text = match args.problem.format {

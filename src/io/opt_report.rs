@@ -78,12 +78,138 @@ pub struct OptimizeReport<'a> {
     /// that point again for its final cycle.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub vehicle: Option<VehicleReport>,
+    /// With `--seeds N`: every seed's answer (this report is the best's).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub seeds: Option<SeedsReport>,
     pub problem: &'a ProblemFile,
     /// The seed of the run (the default when none was given).
     pub seed: u64,
     /// Worker threads the run used (the results do not depend on them).
     pub threads: usize,
     pub version: &'static str,
+}
+
+/// PL within this share of the best counts as the same answer.
+pub const SEED_AGREEMENT: f64 = 0.01;
+
+/// The answers of the same optimisation with several seeds (`optimize
+/// --seeds N`): whether the reported design depends on the seed.
+#[derive(Debug, Serialize)]
+pub struct SeedsReport {
+    /// One row per seed, in the order run.
+    pub runs: Vec<SeedRow>,
+    /// The seed whose answer is reported (the highest feasible PL; the
+    /// least violation when none is feasible; the first on a tie).
+    pub best_seed: u64,
+    /// Runs whose feasible PL is within [`SEED_AGREEMENT`] of the best.
+    pub agreeing: usize,
+    pub agreement: f64,
+}
+
+/// One seed's answer.
+#[derive(Debug, Serialize)]
+pub struct SeedRow {
+    pub seed: u64,
+    pub evaluations: usize,
+    pub feasible: bool,
+    /// Its best feasible PL (absent when it found no feasible point).
+    pub lift_per_power_n_per_w: Option<f64>,
+    /// Its best feasible design (the least violation when none is feasible).
+    pub variables: BTreeMap<&'static str, f64>,
+    /// (PL_best − PL) / PL_best (absent when infeasible).
+    pub margin_to_best: Option<f64>,
+}
+
+impl SeedsReport {
+    /// The report of `runs` (seed, result), one per seed, and the index of
+    /// the best of them.
+    pub fn new(design: &WingDesign, runs: &[(u64, OptResult)]) -> (Self, usize) {
+        let pl = |r: &OptResult| r.best_record().and_then(|b| b.objective());
+        let least = |r: &OptResult| {
+            r.least_violation
+                .and_then(|i| r.history.get(i))
+                .map_or(f64::INFINITY, |b| b.violation())
+        };
+        // Whether run a is better than run b: feasible before infeasible,
+        // then by PL, else by least violation.
+        let better = |a: &OptResult, b: &OptResult| match (pl(a), pl(b)) {
+            (Some(x), Some(y)) => x > y,
+            (x, y) if x.is_some() != y.is_some() => x.is_some(),
+            _ => least(a) < least(b),
+        };
+        let mut best = 0;
+        for k in 1..runs.len() {
+            if better(&runs[k].1, &runs[best].1) {
+                best = k;
+            }
+        }
+        let top = runs.get(best).and_then(|(_, r)| pl(r));
+        let rows: Vec<SeedRow> = runs
+            .iter()
+            .map(|(seed, r)| {
+                let shown = r.best.or(r.least_violation).and_then(|i| r.history.get(i));
+                let value = pl(r);
+                SeedRow {
+                    seed: *seed,
+                    evaluations: r.evaluations,
+                    feasible: value.is_some(),
+                    lift_per_power_n_per_w: value,
+                    variables: shown
+                        .map(|rec| {
+                            design
+                                .variables()
+                                .iter()
+                                .map(|(v, _)| v.key())
+                                .zip(design.to_physical(&rec.x))
+                                .collect()
+                        })
+                        .unwrap_or_default(),
+                    margin_to_best: value.zip(top).map(|(v, t)| (t - v) / t.abs()),
+                }
+            })
+            .collect();
+        let agreeing = rows
+            .iter()
+            .filter(|r| r.margin_to_best.is_some_and(|m| m <= SEED_AGREEMENT))
+            .count();
+        let report = SeedsReport {
+            best_seed: runs.get(best).map_or(0, |(s, _)| *s),
+            agreeing,
+            agreement: SEED_AGREEMENT,
+            runs: rows,
+        };
+        (report, best)
+    }
+}
+
+/// The text lines of a [`SeedsReport`].
+fn seeds_text(t: &mut String, s: &SeedsReport) {
+    let _ = writeln!(
+        t,
+        "  seeds: {} of {} runs end within {} % of the best PL (seed {} reported)",
+        s.agreeing,
+        s.runs.len(),
+        100.0 * s.agreement,
+        s.best_seed
+    );
+    for r in &s.runs {
+        let vars: Vec<String> = r
+            .variables
+            .iter()
+            .map(|(k, v)| format!("{k} = {v:.4e}"))
+            .collect();
+        let value = match (r.lift_per_power_n_per_w, r.margin_to_best) {
+            (Some(pl), Some(m)) => format!("PL = {pl:.6} N/W ({:.2} % below the best)", 100.0 * m),
+            _ => "no feasible point; least violation".to_string(),
+        };
+        let _ = writeln!(
+            t,
+            "    seed {}: {value}, {} evaluations: {}",
+            r.seed,
+            r.evaluations,
+            vars.join(", ")
+        );
+    }
 }
 
 /// One distinct local optimum.
@@ -173,6 +299,7 @@ impl<'a> OptimizeReport<'a> {
                 .least_violation
                 .and_then(|i| point_report(design, run, i)),
             vehicle: None,
+            seeds: None,
             problem,
             seed: settings
                 .seed
@@ -263,6 +390,9 @@ pub fn optimize_text(origin: &str, report: &OptimizeReport<'_>) -> String {
         }
     }
     analysis_text(&mut t, report);
+    if let Some(s) = &report.seeds {
+        seeds_text(&mut t, s);
+    }
     if let Some(v) = &report.vehicle {
         t.push_str(&vehicle_text(v));
     }
