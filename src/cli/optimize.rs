@@ -86,21 +86,8 @@ pub(super) fn run(args: &OptimizeArgs, stdout: &mut dyn Write) -> Result<(), Cli
     let choice =
         RunChoice::resolve(problem.optimize.as_ref(), &args.run.choice()).map_err(in_problem)?;
     let settings = settings(&design, &choice)?;
-    let count = args.seeds.unwrap_or(1);
-    if !(1..=1000).contains(&count) {
-        return Err(CliError::Usage(format!(
-            "--seeds = {count}: must be {SEEDS_RULE}"
-        )));
-    }
-    let seeds: Vec<u64> = (0..count as u64)
-        .map_while(|k| settings.seed.checked_add(k))
-        .collect();
-    if seeds.len() < count {
-        return Err(CliError::Usage(format!(
-            "--seeds = {count}: seeds from --seed = {} would pass 18446744073709551615; use a smaller --seed",
-            settings.seed
-        )));
-    }
+    let seeds = seed_list(settings.seed, args.seeds)?;
+    let count = seeds.len();
     let threads = args.control.threads()?;
     // With --out, every finished evaluation goes to the journal (for
     // --resume) and to history.csv at once; history.csv is rewritten whole
@@ -130,41 +117,17 @@ pub(super) fn run(args: &OptimizeArgs, stdout: &mut dyn Write) -> Result<(), Cli
         Some(settings.budget * count),
         args.problem.format == Format::Text,
     );
-    let mut runs: Vec<(u64, OptResult)> = Vec::with_capacity(count);
-    for &seed in &seeds {
-        // One seed's evaluations under their own journal id ("" alone).
-        let id = if count == 1 {
-            String::new()
-        } else {
-            format!("seed {seed}")
-        };
-        let settings = Settings {
-            seed,
-            ..settings.clone()
-        };
-        let run = Control::pool(threads)?.install(|| {
-            run_logged(
-                &design,
-                &settings,
-                &progress,
-                log.as_ref(),
-                run_dir.as_ref().map(|d| (&d.journal, id.as_str())),
-            )
-        });
-        let run = match run {
-            Ok(run) => run,
-            Err(e) => {
-                progress.finish();
-                return Err(e);
-            }
-        };
-        let cut = run.stop_reason == StopReason::Interrupted;
-        runs.push((seed, run));
-        if cut {
-            break;
-        }
-    }
+    let runs = run_seeds(
+        &design,
+        &settings,
+        &seeds,
+        threads,
+        &progress,
+        log.as_ref(),
+        run_dir.as_ref().map(|d| &d.journal),
+    );
     progress.finish();
+    let mut runs = runs?;
     let (seeds_report, best) = SeedsReport::new(&design, &runs);
     // Stopped by Ctrl-C: keep what is done, skip the extra simulations.
     let stopped = interrupted()
@@ -246,6 +209,66 @@ pub(super) fn run(args: &OptimizeArgs, stdout: &mut dyn Write) -> Result<(), Cli
     };
     stdout.write_all(text.as_bytes())?;
     Ok(())
+}
+
+/// The seeds of `--seeds count` from `first` (one without it).
+fn seed_list(first: u64, count: Option<usize>) -> Result<Vec<u64>, CliError> {
+    let count = count.unwrap_or(1);
+    if !(1..=1000).contains(&count) {
+        return Err(CliError::Usage(format!(
+            "--seeds = {count}: must be {SEEDS_RULE}"
+        )));
+    }
+    let seeds: Vec<u64> = (0..count as u64)
+        .map_while(|k| first.checked_add(k))
+        .collect();
+    if seeds.len() < count {
+        return Err(CliError::Usage(format!(
+            "--seeds = {count}: seeds from --seed = {first} would pass {}; use a smaller --seed",
+            u64::MAX
+        )));
+    }
+    Ok(seeds)
+}
+
+/// One optimisation per seed, in turn, each with the whole budget, until
+/// the last or a Ctrl-C; each seed's evaluations go to the journal under
+/// their own id ("" for a single seed, as before `--seeds`).
+fn run_seeds(
+    design: &WingDesign,
+    settings: &Settings,
+    seeds: &[u64],
+    threads: usize,
+    progress: &Progress,
+    log: Option<&HistoryLog<'_>>,
+    journal: Option<&Journal>,
+) -> Result<Vec<(u64, OptResult)>, CliError> {
+    let mut runs = Vec::with_capacity(seeds.len());
+    for &seed in seeds {
+        let id = match seeds.len() {
+            1 => String::new(),
+            _ => format!("seed {seed}"),
+        };
+        let settings = Settings {
+            seed,
+            ..settings.clone()
+        };
+        let run = Control::pool(threads)?.install(|| {
+            run_logged(
+                design,
+                &settings,
+                progress,
+                log,
+                journal.map(|j| (j, id.as_str())),
+            )
+        })?;
+        let cut = run.stop_reason == StopReason::Interrupted;
+        runs.push((seed, run));
+        if cut {
+            break;
+        }
+    }
+    Ok(runs)
 }
 
 /// The optimizer settings of `choice`, starting at the design's start point.
