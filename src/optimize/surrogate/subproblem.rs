@@ -227,12 +227,39 @@ impl Subproblem<'_> {
 }
 
 /// Projection of a symmetric matrix onto the PSD cone (negative
-/// eigenvalues set to zero).
+/// eigenvalues set to zero); zero (no curvature) when the eigenvalues
+/// cannot be computed: a non-finite entry, or no convergence within a
+/// bounded number of sweeps (`symmetric_eigen` would iterate for ever).
 pub fn project_psd(h: &DMatrix<f64>) -> DMatrix<f64> {
     let sym = 0.5 * (h + h.transpose());
-    let eig = sym.symmetric_eigen();
+    let zero = DMatrix::zeros(sym.nrows(), sym.ncols());
+    if sym.iter().any(|v| !v.is_finite()) {
+        return zero;
+    }
+    let Some(eig) = nalgebra::SymmetricEigen::try_new(sym, f64::EPSILON, 10_000) else {
+        return zero;
+    };
     let lam = eig.eigenvalues.map(|v| v.max(0.0));
     let v = &eig.eigenvectors;
     let out = v * DMatrix::from_diagonal(&lam) * v.transpose();
     0.5 * (&out + out.transpose())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Q diag(2, −1) Qᵀ projects to Q diag(2, 0) Qᵀ (Q a rotation); a
+    /// non-finite matrix to zero.
+    #[test]
+    fn the_psd_projection_drops_the_negative_eigenvalue() {
+        let t = 0.3_f64;
+        let q = DMatrix::from_row_slice(2, 2, &[t.cos(), -t.sin(), t.sin(), t.cos()]);
+        let h = &q * DMatrix::from_diagonal(&nalgebra::DVector::from_vec(vec![2.0, -1.0])) * q.transpose();
+        let want = &q * DMatrix::from_diagonal(&nalgebra::DVector::from_vec(vec![2.0, 0.0])) * q.transpose();
+        assert!((project_psd(&h) - want).amax() < 1e-14);
+        let mut bad = h.clone();
+        bad[(0, 1)] = f64::NAN;
+        assert_eq!(project_psd(&bad), DMatrix::zeros(2, 2));
+    }
 }
