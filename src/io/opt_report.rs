@@ -103,6 +103,7 @@ pub struct SeedsReport {
     pub best_seed: u64,
     /// Runs whose feasible PL is within [`SEED_AGREEMENT`] of the best.
     pub agreeing: usize,
+    /// That share, [`SEED_AGREEMENT`] (relative).
     pub agreement: f64,
 }
 
