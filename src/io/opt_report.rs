@@ -156,14 +156,7 @@ impl SeedsReport {
                     feasible: value.is_some(),
                     lift_per_power_n_per_w: value,
                     variables: shown
-                        .map(|rec| {
-                            design
-                                .variables()
-                                .iter()
-                                .map(|(v, _)| v.key())
-                                .zip(design.to_physical(&rec.x))
-                                .collect()
-                        })
+                        .map(|rec| physical_variables(design, &rec.x))
                         .unwrap_or_default(),
                     margin_to_best: value.zip(top).map(|(v, t)| (t - v) / t.abs()),
                 }
@@ -194,11 +187,6 @@ fn seeds_text(t: &mut String, s: &SeedsReport) {
         s.best_seed
     );
     for r in &s.runs {
-        let vars: Vec<String> = r
-            .variables
-            .iter()
-            .map(|(k, v)| format!("{k} = {v:.4e}"))
-            .collect();
         let value = match (r.lift_per_power_n_per_w, r.margin_to_best) {
             (Some(pl), Some(m)) => format!("PL = {pl:.6} N/W ({:.2} % below the best)", 100.0 * m),
             _ => "no feasible point; least violation".to_string(),
@@ -208,7 +196,7 @@ fn seeds_text(t: &mut String, s: &SeedsReport) {
             "    seed {}: {value}, {} evaluations: {}",
             r.seed,
             r.evaluations,
-            vars.join(", ")
+            variables_text(&r.variables)
         );
     }
 }
@@ -226,6 +214,22 @@ pub struct AlternativeReport {
 pub const SENSITIVITY_METHOD: &str =
     "2 extra simulations per variable at 1.1 v and 0.9 v (others fixed), not counted in the budget";
 
+/// The design variables at normalised `x`, by key, in physical units.
+fn physical_variables(design: &WingDesign, x: &[f64]) -> BTreeMap<&'static str, f64> {
+    design
+        .variables()
+        .iter()
+        .map(|(v, _)| v.key())
+        .zip(design.to_physical(x))
+        .collect()
+}
+
+/// `key = value, …` with four significant digits (alternatives, seeds).
+fn variables_text(vars: &BTreeMap<&'static str, f64>) -> String {
+    let parts: Vec<String> = vars.iter().map(|(k, v)| format!("{k} = {v:.4e}")).collect();
+    parts.join(", ")
+}
+
 /// The report of entry `index` of `run`, if it exists.
 pub fn point_report(design: &WingDesign, run: &OptResult, index: usize) -> Option<PointReport> {
     let rec = run.history.get(index)?;
@@ -233,12 +237,7 @@ pub fn point_report(design: &WingDesign, run: &OptResult, index: usize) -> Optio
     let result = design.result_at(&rec.x);
     Some(PointReport {
         index,
-        variables: design
-            .variables()
-            .iter()
-            .map(|(v, _)| v.key())
-            .zip(design.to_physical(&rec.x))
-            .collect(),
+        variables: physical_variables(design, &rec.x),
         mean_lift_n: result.as_ref().map(|r| r.mean_lift_n),
         mean_power_w: result.as_ref().map(|r| r.mean_power_w),
         lift_per_power_n_per_w: eval.map(|e| e.objective),
@@ -425,18 +424,12 @@ fn analysis_text(t: &mut String, report: &OptimizeReport<'_>) {
         report.alternatives.len()
     );
     for (k, a) in report.alternatives.iter().enumerate().skip(1) {
-        let vars: Vec<String> = a
-            .point
-            .variables
-            .iter()
-            .map(|(k, v)| format!("{k} = {v:.4e}"))
-            .collect();
         let _ = writeln!(
             t,
             "    alternative {k}: PL = {:.6} N/W ({:.2} % below the best): {}",
             a.point.lift_per_power_n_per_w.unwrap_or(f64::NAN),
             100.0 * a.margin_to_best,
-            vars.join(", ")
+            variables_text(&a.point.variables)
         );
     }
     if report.best.is_none() {
