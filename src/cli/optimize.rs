@@ -114,7 +114,7 @@ pub(super) fn run(args: &OptimizeArgs, stdout: &mut dyn Write) -> Result<(), Cli
         None => (None, None),
     };
     let progress = Progress::new(
-        Some(settings.budget * count),
+        Some(settings.budget.saturating_mul(count)),
         args.problem.format == Format::Text,
     );
     let runs = run_seeds(
