@@ -38,6 +38,7 @@
 //! - `physics`: kinematics, plate structure, quasi-steady aerodynamics,
 //!   drive waveforms, and the assembled equations of motion;
 //! - `integrate`: Newmark time stepping and the periodic steady state;
+//! - `linalg`: dense decompositions with bounded iterations;
 //! - `simulate`: one evaluation, rest → periodic state → cycle means;
 //! - `optimize`: generic constrained optimizers (they never see the wing);
 //! - `design`: the wing design problem (`[optimize]`, `[vehicle]`);
@@ -65,6 +66,8 @@ internal! {
     design;
     integrate;
     io;
+    /// Dense decompositions with bounded iterations.
+    linalg;
     optimize;
     params;
     physics;

@@ -58,7 +58,7 @@ impl Anderson {
         }
         let dfm = DMatrix::from_columns(&self.df);
         let dgm = DMatrix::from_columns(&self.dg);
-        match super::dense::svd(&dfm).map(|s| s.solve(&f, 1e-12 * norm.max(f64::MIN_POSITIVE))) {
+        match crate::linalg::svd(&dfm).map(|s| s.solve(&f, 1e-12 * norm.max(f64::MIN_POSITIVE))) {
             Some(Ok(gamma)) if gamma.iter().all(|v| v.is_finite()) => g - dgm * gamma,
             _ => g.clone(),
         }

@@ -9,7 +9,7 @@
 //! (|v_u|² + |v_u̇|²)/‖v‖², together with its complex conjugate (or, when
 //! real, the next-largest share). Its modulus is reported apart
 //! (`in_plane_modulus`) and `stable` is decided by the others. The
-//! eigenvalues come from nalgebra's real Schur form ([`super::dense`],
+//! eigenvalues come from nalgebra's real Schur form ([`crate::linalg`],
 //! bounded iterations), the eigenvectors from inverse iteration on them.
 
 use nalgebra::{Complex, DMatrix, DVector};
@@ -109,7 +109,7 @@ fn in_plane_share(v: &DVector<Complex<f64>>) -> f64 {
 /// default (no multipliers, not stable) when its eigenvalues cannot be
 /// computed (a non-finite entry, or no convergence).
 pub fn analyse(m: &DMatrix<f64>) -> Stability {
-    let Some(mut mu) = super::dense::eigenvalues(m) else {
+    let Some(mut mu) = crate::linalg::eigenvalues(m) else {
         return Stability::default();
     };
     mu.sort_by(|a, b| b.norm().total_cmp(&a.norm()));

@@ -2,12 +2,10 @@
 //! exact Jacobians ([`newmark`]), one flapping cycle with its monodromy
 //! matrix ([`cycle`]), the periodic steady state as a fixed point of the
 //! cycle map by Newton shooting or Anderson mixing ([`periodic`],
-//! [`anderson`]), and the orbit's Floquet multipliers ([`floquet`]); the dense
-//! decompositions they use, with bounded iterations ([`dense`]).
+//! [`anderson`]), and the orbit's Floquet multipliers ([`floquet`]).
 
 pub mod anderson;
 pub mod cycle;
-pub mod dense;
 pub mod dynamics;
 pub mod floquet;
 pub mod newmark;

@@ -442,7 +442,7 @@ impl<M: Dynamics> Search<'_, M> {
         loop {
             if let (true, Some(m)) = (adopt, best.cycle.monodromy.as_ref()) {
                 b = scale.monodromy(m) - &eye;
-                svd = super::dense::svd(&b);
+                svd = crate::linalg::svd(&b);
             }
             adopt = false;
             if best.residual <= self.set.tol {
@@ -534,7 +534,7 @@ impl<M: Dynamics> Search<'_, M> {
             if trial.residual < best.residual {
                 if trial.cycle.monodromy.is_none() && best.residual <= SECANT_BELOW {
                     broyden(&mut b, &(&trial.x - &best.x), &(&trial.g - &trial.x - (&best.g - &best.x)));
-                    svd = super::dense::svd(&b);
+                    svd = crate::linalg::svd(&b);
                 }
                 ratio = trial.residual / best.residual;
                 if step >= radius {

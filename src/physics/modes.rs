@@ -4,7 +4,7 @@
 //! frequencies are upper bounds of the wetted ones; in the rigid model the
 //! prescribed φ_w is left out too.
 
-use nalgebra::{DMatrix, SymmetricEigen};
+use nalgebra::DMatrix;
 
 use super::model::Model;
 use super::{dof, DofVec, NDOF};
@@ -38,12 +38,7 @@ pub fn modes_at_rest(model: &Model) -> Option<Vec<Mode>> {
     let l_inv = l.l().try_inverse()?;
     let a = &l_inv * k * l_inv.transpose();
     let a = (&a + a.transpose()) * 0.5;
-    // Bounded iterations: `SymmetricEigen::new` would iterate for ever on
-    // a matrix it cannot reduce (as `integrate::dense` explains).
-    if a.iter().any(|v| !v.is_finite()) {
-        return None;
-    }
-    let eig = SymmetricEigen::try_new(a, f64::EPSILON, 10_000)?;
+    let eig = crate::linalg::symmetric_eigen(&a)?;
     let mut out = Vec::with_capacity(n);
     for (i, &lambda) in eig.eigenvalues.iter().enumerate() {
         if !lambda.is_finite() {

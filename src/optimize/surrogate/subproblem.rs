@@ -228,16 +228,11 @@ impl Subproblem<'_> {
 
 /// Projection of a symmetric matrix onto the PSD cone (negative
 /// eigenvalues set to zero); zero (no curvature) when the eigenvalues
-/// cannot be computed: a non-finite entry, or no convergence within a
-/// bounded number of sweeps (`symmetric_eigen` would iterate for ever).
+/// cannot be computed ([`crate::linalg::symmetric_eigen`]).
 pub fn project_psd(h: &DMatrix<f64>) -> DMatrix<f64> {
     let sym = 0.5 * (h + h.transpose());
-    let zero = DMatrix::zeros(sym.nrows(), sym.ncols());
-    if sym.iter().any(|v| !v.is_finite()) {
-        return zero;
-    }
-    let Some(eig) = nalgebra::SymmetricEigen::try_new(sym, f64::EPSILON, 10_000) else {
-        return zero;
+    let Some(eig) = crate::linalg::symmetric_eigen(&sym) else {
+        return DMatrix::zeros(sym.nrows(), sym.ncols());
     };
     let lam = eig.eigenvalues.map(|v| v.max(0.0));
     let v = &eig.eigenvectors;

@@ -1,12 +1,15 @@
-//! The two dense decompositions the periodic search needs, with a bounded
-//! number of iterations: nalgebra's `svd` and `complex_eigenvalues` iterate
-//! until they converge, which a matrix with a non-finite entry, or one
-//! spanning too many orders of magnitude, never does (a simulation with
-//! k_α = 1e300 N·m/rad hung in `svd` for minutes). Here such a matrix gives
-//! `None`, and the caller treats it as a failed Newton matrix or an unknown
-//! stability verdict.
+//! The dense decompositions the crate uses, with a bounded number of
+//! iterations: nalgebra's `svd`, `complex_eigenvalues` and
+//! `symmetric_eigen` iterate until they converge, which a matrix with a
+//! non-finite entry, or one spanning too many orders of magnitude, never
+//! does (a simulation with k_α = 1e300 N·m/rad hung in `svd` for minutes).
+//! Here such a matrix gives `None`, and the caller treats it as a failed
+//! Newton matrix (the periodic search), an unknown stability verdict (the
+//! Floquet analysis), no modes (the structure at rest) or no curvature (the
+//! surrogate's PSD projection). Each uses nalgebra's own tolerance, so a
+//! matrix nalgebra reduces gives the same result to the bit.
 
-use nalgebra::{Complex, DMatrix, Dyn, SVD};
+use nalgebra::{Complex, DMatrix, Dyn, SymmetricEigen, SVD};
 
 /// The most QR sweeps either decomposition may take: a 14 × 14 matrix
 /// converges in a few dozen; this many means it will not.
@@ -28,6 +31,12 @@ pub fn eigenvalues(m: &DMatrix<f64>) -> Option<Vec<Complex<f64>>> {
     Some(schur.complex_eigenvalues().iter().copied().collect())
 }
 
+/// The eigen-decomposition of the symmetric matrix `m` (its lower
+/// triangle), or `None`.
+pub fn symmetric_eigen(m: &DMatrix<f64>) -> Option<SymmetricEigen<f64, Dyn>> {
+    SymmetricEigen::try_new(finite(m)?.clone(), f64::EPSILON, MAX_ITERATIONS)
+}
+
 fn finite(m: &DMatrix<f64>) -> Option<&DMatrix<f64>> {
     m.iter().all(|v| v.is_finite()).then_some(m)
 }
@@ -42,6 +51,7 @@ mod tests {
         m[(1, 2)] = f64::INFINITY;
         assert!(svd(&m).is_none());
         assert!(eigenvalues(&m).is_none());
+        assert!(symmetric_eigen(&m).is_none());
         m[(1, 2)] = f64::NAN;
         assert!(svd(&m).is_none());
         assert!(eigenvalues(&m).is_none());
@@ -67,6 +77,9 @@ mod tests {
             let mu = eigenvalues(&m).expect("converges");
             let want: Vec<Complex<f64>> = m.complex_eigenvalues().iter().copied().collect();
             assert_eq!(mu, want);
+            let sym = &m + m.transpose();
+            let (a, b) = (symmetric_eigen(&sym).expect("converges"), sym.clone().symmetric_eigen());
+            assert_eq!((a.eigenvalues, a.eigenvectors), (b.eigenvalues, b.eigenvectors));
         }
     }
 
