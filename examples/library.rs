@@ -7,7 +7,7 @@
 use flapopt::{optimize, simulate, Error, Method, Params, ProblemFile, Settings};
 
 fn main() -> Result<(), Error> {
-    // 1. One simulation of the shipped benchmark (MODEL.md §6).
+    // 1. One simulation of the shipped benchmark (docs/model.md §6).
     let mut params = Params::hawkmoth_benchmark();
     let r = simulate(&params)?;
     println!(

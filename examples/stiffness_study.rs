@@ -543,7 +543,7 @@ fn inertia(p: &Params) -> Res<(f64, f64)> {
     ))
 }
 
-/// Reported by the paper (MODEL.md §6): PL ignoring and considering the
+/// Reported by the paper (docs/model.md §6): PL ignoring and considering the
 /// thoracic muscle, and P̄ ignoring it (W).
 const PAPER_PL: (f64, f64) = (0.300, 0.282);
 const PAPER_P_RIGID: f64 = 0.09;
@@ -646,7 +646,7 @@ fn conclusions(optima: &[Optimum], benchmark: &[SimResult]) -> Res<String> {
     let (br, bc) = (&benchmark[0], &benchmark[1]);
     writeln!(
         w,
-        "\n**Against the paper (MODEL.md §6, docs/reproduction.md).** At the benchmark's own design (k_α = {}, k_φ = {} N·m/rad, {}°; \
+        "\n**Against the paper (docs/model.md §6, docs/reproduction.md).** At the benchmark's own design (k_α = {}, k_φ = {} N·m/rad, {}°; \
          not an optimum) the model gives PL = {:.3} N/W rigid and {:.3} N/W compliant (ratio {:.3}); the paper reports {:.3} and {:.3} (ratio {:.3}). \
          The direction {}, the size does not: our P̄ is higher than the paper's ({:.3} W against {:.3} W rigid), \
          and the shipped k_φ = 3e-2 is our ×100 reading of a printed value that would put the wing far above its φ_w resonance. \

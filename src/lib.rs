@@ -1,7 +1,7 @@
 //! flapopt: spring design for flexible flapping wings.
 //!
 //! Give it a wing, a drive and a lift requirement; it simulates the flexible
-//! wing to its periodic steady state (MODEL.md §1–§5) and finds the wing-root
+//! wing to its periodic steady state (docs/model.md §1–§5) and finds the wing-root
 //! pitch stiffness k_α, thorax stiffness k_φ and flapping amplitude that give
 //! the most lift per watt.
 //!
@@ -31,7 +31,7 @@
 //! [`OptimizeSpec`]) and the optimizers ([`optimize()`] with [`Settings`]),
 //! with one [`Error`] that any of them converts into.
 //!
-//! Module map (physics is specified in MODEL.md, cited by section); the
+//! Module map (physics is specified in docs/model.md, cited by section); the
 //! modules themselves are internal (the `internals` feature exposes them to
 //! this crate's own tests, benches and examples):
 //! - `params`: the problem file's physical sections and their validation;

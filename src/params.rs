@@ -7,7 +7,7 @@
 
 use serde::{Deserialize, Serialize};
 
-/// All physical and numerical parameters of one simulation (MODEL.md §1–§6).
+/// All physical and numerical parameters of one simulation (docs/model.md §1–§6).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 #[non_exhaustive]
@@ -27,7 +27,7 @@ pub struct Params {
     pub numerics: Numerics,
 }
 
-/// The flat rectangular plate wing (MODEL.md §1).
+/// The flat rectangular plate wing (docs/model.md §1).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 #[non_exhaustive]
@@ -49,7 +49,7 @@ pub struct Wing {
     pub root_offset_m: f64,
 }
 
-/// The wing-root pitch spring (MODEL.md §3).
+/// The wing-root pitch spring (docs/model.md §3).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 #[non_exhaustive]
@@ -58,7 +58,7 @@ pub struct Hinge {
     pub k_alpha_nm_per_rad: f64,
 }
 
-/// How the thorax connects the driver to the wing (MODEL.md §5).
+/// How the thorax connects the driver to the wing (docs/model.md §5).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum ThoraxModel {
@@ -68,7 +68,7 @@ pub enum ThoraxModel {
     Compliant,
 }
 
-/// The thorax between driver and wing (MODEL.md §5).
+/// The thorax between driver and wing (docs/model.md §5).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 #[non_exhaustive]
@@ -85,7 +85,7 @@ pub struct Thorax {
     pub lever_m: f64,
 }
 
-/// Driver waveform φ(t) (MODEL.md §5).
+/// Driver waveform φ(t) (docs/model.md §5).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum Waveform {
@@ -95,7 +95,7 @@ pub enum Waveform {
     SmoothedTriangle,
 }
 
-/// The prescribed driver angle φ(t) (MODEL.md §5).
+/// The prescribed driver angle φ(t) (docs/model.md §5).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 #[non_exhaustive]
@@ -124,7 +124,7 @@ pub struct Air {
     pub density_kg_m3: f64,
 }
 
-/// How the periodic steady state is found (MODEL.md §5).
+/// How the periodic steady state is found (docs/model.md §5).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum Acceleration {
@@ -294,7 +294,7 @@ pub const MAX_STEPS_PER_CYCLE: usize = 100_000;
 pub const STORED_BYTES_PER_STEP: usize = 8 * (22 + 17);
 /// Speed of sound in air at 20 °C (m/s).
 pub const SPEED_OF_SOUND_M_S: f64 = 343.0;
-/// Highest tip Mach number: the quasi-steady aerodynamics of MODEL.md §4 is
+/// Highest tip Mach number: the quasi-steady aerodynamics of docs/model.md §4 is
 /// incompressible, and 0.3 is the usual limit of incompressible flow
 /// (density changes below ~5 %).
 pub const MAX_TIP_MACH: f64 = 0.3;
@@ -328,7 +328,7 @@ impl Params {
             &format!(
                 "must be <= {f_max:.4} Hz at this amplitude and span: the driver's peak tip \
                  speed would be {speed:.3e} m/s, above Mach {MAX_TIP_MACH} ({limit:.0} m/s), where \
-                 the incompressible quasi-steady aerodynamics (MODEL.md §4) no longer holds"
+                 the incompressible quasi-steady aerodynamics (docs/model.md §4) no longer holds"
             ),
         ))
     }

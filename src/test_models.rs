@@ -8,13 +8,13 @@ use crate::params::Params;
 use crate::physics::model::Tangent;
 use crate::physics::{DofMat, DofVec, NDOF};
 
-/// The hawkmoth-like benchmark of MODEL.md §6 (compliant thorax), with the
+/// The hawkmoth-like benchmark of docs/model.md §6 (compliant thorax), with the
 /// readings of the doubtful printed values used by the shipped problem file.
 pub fn hawkmoth() -> Params {
     Params::hawkmoth_benchmark()
 }
 
-/// The rhinoceros-beetle validation case of MODEL.md §6.
+/// The rhinoceros-beetle validation case of docs/model.md §6.
 pub fn beetle() -> Params {
     Params::beetle_validation()
 }

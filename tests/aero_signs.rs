@@ -1,5 +1,5 @@
 //! Physical sign checks of each quasi-steady term on a single strip
-//! (MODEL.md §4), with the thin-airfoil magnitudes they must equal.
+//! (docs/model.md §4), with the thin-airfoil magnitudes they must equal.
 
 use flapopt::physics::aero::{term, Aero, StripMotion};
 use std::f64::consts::PI;

@@ -1,4 +1,4 @@
-//! Conservation of mechanical energy (MODEL.md §3, §5): aerodynamics off,
+//! Conservation of mechanical energy (docs/model.md §3, §5): aerodynamics off,
 //! driver held still, released from a pitch and twist offset, T + V must stay
 //! constant; Newmark's average-acceleration rule conserves it up to the
 //! nonlinearity of the model (second order in Δt), so 0.1 % over 20 periods

@@ -2,7 +2,7 @@
 //! numbers through the residual, the aerodynamics strip by strip) against central differences of the
 //! residual and against the independent `Model::acceleration_jacobian`, and
 //! the hand-written strain-energy gradient against the dual-number one, at
-//! random states (MODEL.md §3, §5); and the half-period mirror symmetry the
+//! random states (docs/model.md §3, §5); and the half-period mirror symmetry the
 //! monodromy cycles use (`Dynamics::half_period_reflection`).
 
 use flapopt::integrate::dynamics::Dynamics;
@@ -115,7 +115,7 @@ fn hand_strain_gradient_matches_dual_gradient_at_random_states() {
 }
 
 /// f(Rw, Rẇ, Rẅ; t + T/2) = R f(w, ẇ, ẅ; t) and ∂f there = R ∂f R, with R
-/// the wing's mirror signs (φ_w, α, η, ζ reversed, u kept; MODEL.md §§1–4),
+/// the wing's mirror signs (φ_w, α, η, ζ reversed, u kept; docs/model.md §§1–4),
 /// at random states and times, for both thorax models and waveforms: the
 /// symmetry holds to rounding, not approximately (it is what lets a cycle's
 /// second half reuse its first half's partial derivatives).

@@ -1,4 +1,4 @@
-//! Checks of the periodic steady state (MODEL.md §5) on the hawkmoth
+//! Checks of the periodic steady state (docs/model.md §5) on the hawkmoth
 //! benchmark: energy balance, numerical convergence, the rigid limit of the
 //! compliant thorax, half-cycle symmetry, and the periodic-state solver.
 
@@ -113,7 +113,7 @@ fn stiff_compliant_thorax_approaches_rigid_limit() {
 }
 
 /// Under the harmonic drive the hover system is symmetric under the
-/// reflection z → −z with t → t + T/2 (MODEL.md §1: r(−w) = S r(w)), so
+/// reflection z → −z with t → t + T/2 (docs/model.md §1: r(−w) = S r(w)), so
 /// α(t + T/2) = −α(t), u(t + T/2) = u(t), and both half-strokes lift equally.
 #[test]
 fn half_cycle_symmetry_under_harmonic_drive() {

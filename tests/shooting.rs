@@ -1,4 +1,4 @@
-//! Newton shooting, the monodromy matrix and Floquet stability (MODEL.md §5,
+//! Newton shooting, the monodromy matrix and Floquet stability (docs/model.md §5,
 //! docs/numerics.md): the shooting solver against plain marching and Anderson
 //! mixing, the tangent-propagated monodromy against finite differences of
 //! the cycle map and against the analytic multipliers of the linearised

@@ -1,5 +1,5 @@
 //! The plate's inertia and elasticity against finite differences of the
-//! energies, and against the thin-plate results quoted in MODEL.md §3.
+//! energies, and against the thin-plate results quoted in docs/model.md §3.
 
 use flapopt::physics::model::{Driver, Model};
 use flapopt::physics::{dof, DofVec, NDOF};

@@ -7,7 +7,7 @@
 //!
 //! For a linear map this is GMRES on (I − G′) x = b: it converges in at most
 //! dim + 1 iterations, also through modes that do not decay at all (the
-//! undamped in-plane mode u, MODEL.md §5). If the residual grows by more than
+//! undamped in-plane mode u, docs/model.md §5). If the residual grows by more than
 //! `restart_growth` the memory is cleared and a plain step taken.
 
 use nalgebra::{DMatrix, DVector};

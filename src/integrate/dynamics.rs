@@ -1,6 +1,6 @@
 //! The equations the integrator marches, behind one trait: implicit
 //! second-order equations f(w, ẇ, ẅ; t) = 0 in the NDOF coordinates, with
-//! their exact partial derivatives (MODEL.md §5). The wing
+//! their exact partial derivatives (docs/model.md §5). The wing
 //! ([`crate::physics::model::Model`]) is one implementation; the
 //! integrator ([`super::newmark`], [`super::cycle`], [`super::periodic`])
 //! sees only this trait, so problems with known answers (`test_models::
@@ -45,7 +45,7 @@ pub trait Dynamics {
     fn length_scale(&self) -> f64;
 }
 
-/// The flapping wing (MODEL.md §§2–4): the driver's state is the input, the
+/// The flapping wing (docs/model.md §§2–4): the driver's state is the input, the
 /// rigid thorax prescribes φ_w.
 impl Dynamics for Model {
     type Input = Driver;
@@ -68,7 +68,7 @@ impl Dynamics for Model {
         Model::prescribe(self, d, w, wd, wdd)
     }
     /// The mirror image in the vertical plane of the span and the
-    /// flapping axis (Z → −Z, MODEL.md §1): R_φ(φ_w), R_α(α), T(η), B(ζ)
+    /// flapping axis (Z → −Z, docs/model.md §1): R_φ(φ_w), R_α(α), T(η), B(ζ)
     /// turn into their inverses and (1 + u/R)x0 stays, so φ_w, α, η, ζ
     /// change sign and u does not; the energies are even, e_n and the
     /// signed quantities V, Ω, A, Ω̇ of §4 change sign with it (U and the

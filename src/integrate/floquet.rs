@@ -3,7 +3,7 @@
 //! perturbation of the orbit along an eigenvector is multiplied by μ per
 //! cycle, so the orbit is (linearly) stable when every |μ| < 1.
 //!
-//! The undamped in-plane mode u (MODEL.md §5) has a pair of multipliers on
+//! The undamped in-plane mode u (docs/model.md §5) has a pair of multipliers on
 //! or near the unit circle; it is identified as the eigenvalue whose
 //! eigenvector has the largest share of (u, u̇) in the scaled coordinates
 //! (|v_u|² + |v_u̇|²)/‖v‖², together with its complex conjugate (or, when

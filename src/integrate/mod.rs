@@ -1,4 +1,4 @@
-//! Time integration (MODEL.md §5) of any [`dynamics::Dynamics`]: Newmark stepping with Newton–Raphson on
+//! Time integration (docs/model.md §5) of any [`dynamics::Dynamics`]: Newmark stepping with Newton–Raphson on
 //! exact Jacobians ([`newmark`]), one flapping cycle with its monodromy
 //! matrix ([`cycle`]), the periodic steady state as a fixed point of the
 //! cycle map by Newton shooting or Anderson mixing ([`periodic`],

@@ -1,4 +1,4 @@
-//! The periodic steady state (MODEL.md §5): the fixed point Φ(X) = X of the
+//! The periodic steady state (docs/model.md §5): the fixed point Φ(X) = X of the
 //! cycle map X ↦ Φ(X), X = (w, ẇ) at the cycle start, in the scaled norm
 //! (angles in rad, rates divided by 2πf, u divided by R), to
 //! ‖Φ(X) − X‖∞ ≤ tol.
@@ -58,7 +58,7 @@
 //! - `anderson`: Anderson mixing of the cycle-start states ([`super::anderson`]).
 //! - `none`: plain marching, cycle after cycle.
 //!
-//! The undamped in-plane mode u (MODEL.md §5): its Floquet multipliers are a
+//! The undamped in-plane mode u (docs/model.md §5): its Floquet multipliers are a
 //! pair e^{±iθ} on the unit circle, θ ≠ 0 (mod 2π) unless u resonates with a
 //! harmonic of the drive, so (M − I) is invertible in that mode and Newton
 //! solves for the periodic (u, u̇) directly. The solve uses the SVD of

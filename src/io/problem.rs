@@ -216,13 +216,13 @@ fn top_level_keys() -> Vec<&'static str> {
 }
 
 impl ProblemFile {
-    /// The hawkmoth-like benchmark of MODEL.md §6 as shipped
+    /// The hawkmoth-like benchmark of docs/model.md §6 as shipped
     /// (`problems/hawkmoth_benchmark.toml`, embedded), `[optimize]` included.
     pub fn hawkmoth_benchmark() -> Self {
         Self::embedded(HAWKMOTH_BENCHMARK, "problems/hawkmoth_benchmark.toml")
     }
 
-    /// The rhinoceros-beetle validation case of MODEL.md §6 as shipped
+    /// The rhinoceros-beetle validation case of docs/model.md §6 as shipped
     /// (`problems/beetle_validation.toml`, embedded).
     pub fn beetle_validation() -> Self {
         Self::embedded(BEETLE_VALIDATION, "problems/beetle_validation.toml")

@@ -3,7 +3,7 @@
 //! parts, against t/T with the downstrokes shaded.
 //!
 //! Downstroke: the half-stroke in which the driver angle φ increases
-//! (φ̇ > 0); MODEL.md fixes no name for either half.
+//! (φ̇ > 0); docs/model.md fixes no name for either half.
 
 use std::path::{Path, PathBuf};
 

@@ -1,4 +1,4 @@
-//! Quasi-steady blade-element aerodynamics (MODEL.md §4).
+//! Quasi-steady blade-element aerodynamics (docs/model.md §4).
 //!
 //! For a chordwise strip with normal e_n and chord unit vector e_c (LE → TE):
 //! V = e_n·v_LE, U = e_c·v_LE, Ω = e_n·ė_c (normal velocity V + Ωξ at a

@@ -1,4 +1,4 @@
-//! The prescribed driver angle φ(t) (MODEL.md §5), written once for any
+//! The prescribed driver angle φ(t) (docs/model.md §5), written once for any
 //! scalar type so that φ̇ and φ̈ come exactly from second-order duals.
 
 use num_dual::{second_derivative, DualNum};

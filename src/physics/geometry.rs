@@ -1,9 +1,9 @@
-//! Plate geometry, spanwise shape functions (MODEL.md §2, Eqs. 7–8) and the
+//! Plate geometry, spanwise shape functions (docs/model.md §2, Eqs. 7–8) and the
 //! spanwise stations where the model is evaluated.
 
 /// Quadratic spanwise shape: η(x0) = η1 N1(x0/R) + η2 N2(x0/R), zero at the
 /// root, with N1(½) = 1, N1(1) = 0, N2(½) = 0, N2(1) = 1 (equivalent to the
-/// a1, a2 form of MODEL.md §2).
+/// a1, a2 form of docs/model.md §2).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Shape {
     /// N1, N2 at the station.

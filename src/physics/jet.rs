@@ -1,5 +1,5 @@
 //! Forward-mode dual numbers for the exact Jacobians of the equations of
-//! motion (MODEL.md §5).
+//! motion (docs/model.md §5).
 //!
 //! The hot path of the residual ([`super::model::Model::dynamics`], the
 //! kinematics of [`super::kinematics::normal`] and [`super::kinematics::Local`],

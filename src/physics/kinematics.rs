@@ -1,4 +1,4 @@
-//! Kinematics of the clarified position field (MODEL.md §2):
+//! Kinematics of the clarified position field (docs/model.md §2):
 //!
 //! r(x0, y0; w) = R_φ(φ_w) R_α(α) ( r0 e_x + B(ζ(x0)) T(η(x0)) [(1 + u/R) x0, y0, 0]ᵀ ).
 //!
@@ -104,7 +104,7 @@ struct Pose<S> {
 }
 
 /// A station's shape state: stretch s = 1 + u/R, twist η and bending ζ
-/// (the mode sums at x0, MODEL.md §2) and their rates; with the frame, all
+/// (the mode sums at x0, docs/model.md §2) and their rates; with the frame, all
 /// the strip kinematics depends on ([`normal_at`]).
 #[derive(Clone, Copy, Debug)]
 pub struct ShapeState<S> {

@@ -1,4 +1,4 @@
-//! The physics of MODEL.md: geometry and shapes (§1–2), kinematics (§2),
+//! The physics of docs/model.md: geometry and shapes (§1–2), kinematics (§2),
 //! plate structure (§3), quasi-steady aerodynamics (§4), drive (§5), and the
 //! assembled equations of motion ([`model`]).
 
@@ -12,7 +12,7 @@ pub mod modes;
 pub mod structure;
 
 /// Number of wing degrees of freedom, `w = [φ_w, α, η1, η2, u, ζ1, ζ2]`.
-/// (The driver angle φ, MODEL.md's q₀, is prescribed and kept apart.)
+/// (The driver angle φ, docs/model.md's q₀, is prescribed and kept apart.)
 pub const NDOF: usize = 7;
 
 /// Indices into the wing coordinate vector.

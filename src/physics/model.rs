@@ -1,4 +1,4 @@
-//! The assembled equations of motion (MODEL.md §5):
+//! The assembled equations of motion (docs/model.md §5):
 //!
 //! f(w, ẇ, ẅ; t) = Q_inertia + ∂V/∂w − Q_aero = 0,
 //!

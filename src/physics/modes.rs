@@ -1,6 +1,6 @@
 //! Structural modes of the wing at rest: the generalized eigenvalues of the
 //! tangent stiffness ∂²V/∂w² and the plate mass matrix M at w = 0
-//! (MODEL.md §3), K v = ω² M v. Air and added mass are left out, so the
+//! (docs/model.md §3), K v = ω² M v. Air and added mass are left out, so the
 //! frequencies are upper bounds of the wetted ones; in the rigid model the
 //! prescribed φ_w is left out too.
 
@@ -64,7 +64,7 @@ pub fn modes_at_rest(model: &Model) -> Option<Vec<Mode>> {
 }
 
 /// The stiffest mode the time integration has to resolve: every mode but
-/// the in-plane u mode, which is left unresolved by design (MODEL.md §5:
+/// the in-plane u mode, which is left unresolved by design (docs/model.md §5:
 /// its frequency is far above 1/Δt and the periodic solver takes its (u, u̇)
 /// as unknowns, docs/numerics.md).
 pub fn stiffest_resolved(modes: &[Mode]) -> Option<Mode> {

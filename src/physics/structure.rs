@@ -1,4 +1,4 @@
-//! The plate (MODEL.md §3): von Kármán strain energy and the inertia of the
+//! The plate (docs/model.md §3): von Kármán strain energy and the inertia of the
 //! distributed mass ρ_w h.
 //!
 //! With d = B T [(1 + u/R) x0, y0, 0]ᵀ − [x0, y0, 0]ᵀ every derivative of d is

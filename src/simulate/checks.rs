@@ -18,7 +18,7 @@ use super::SimResult;
 pub const BALANCE_PER_STEP2: f64 = 30.0;
 
 /// Largest peak tip bending |ζ(R)| and tip twist |η(R)| (degrees). The
-/// von Kármán strains of MODEL.md §3 drop the ½(∂u_d/∂x0)² term of the
+/// von Kármán strains of docs/model.md §3 drop the ½(∂u_d/∂x0)² term of the
 /// Green strain, whose size relative to the kept ½(∂w_d/∂x0)² is θ²/4 for a
 /// rotation θ: 1.7 % at 15°.
 pub const MAX_ELASTIC_ANGLE_DEG: f64 = 15.0;
@@ -135,7 +135,7 @@ fn non_finite(r: &SimResult) -> Option<Violation> {
 }
 
 /// Over a periodic cycle the kinetic and elastic energies return to their
-/// start, so P̄ = D̄ (MODEL.md §5). Relative to D̄ with air; without air
+/// start, so P̄ = D̄ (docs/model.md §5). Relative to D̄ with air; without air
 /// D̄ = 0 and P̄ is compared with P̄₊.
 fn energy_balance(r: &SimResult, air: bool) -> Option<Violation> {
     let (p, d) = (r.mean_power_w, r.mean_aero_dissipation_w);

@@ -1,5 +1,5 @@
 //! One evaluation: build the model, find the periodic steady state from rest
-//! or from a given state (MODEL.md §5), reduce the final cycle to cycle
+//! or from a given state (docs/model.md §5), reduce the final cycle to cycle
 //! means, and judge the orbit's stability by its Floquet multipliers.
 
 use serde::Serialize;
