@@ -28,19 +28,14 @@
 //! the exact derivative being of that order (docs/numerics.md,
 //! *Half-period symmetry*).
 
-use super::newmark::{nan_max, Carry, Jacobian, Newmark, State, StepError};
-use super::periodic::Scale;
+use super::newmark::{nan_max, Carry, Jacobian, Newmark, StepError};
+use super::state::{Scale, State};
 use super::record::{Stats, TimeSeries};
 use super::dynamics::Dynamics;
 use crate::physics::model::{Model, Tangent};
 use crate::physics::{dof, DofMat, DofVec, NDOF};
 
-/// The state dimension 2·NDOF of the cycle map.
-pub const NX: usize = 2 * NDOF;
-/// A tangent block: the derivative of one 7-vector with respect to X(0).
-pub type Sens = nalgebra::SMatrix<f64, NDOF, NX>;
-/// The monodromy matrix ∂X(T)/∂X(0), X = (w, ẇ) (unscaled).
-pub type Monodromy = nalgebra::SMatrix<f64, NX, NX>;
+pub use super::state::{Monodromy, Sens, NX};
 
 /// The end state of a cycle and its recorded histories.
 #[derive(Clone, Debug)]

@@ -11,3 +11,4 @@ pub mod floquet;
 pub mod newmark;
 pub mod periodic;
 pub mod record;
+pub mod state;

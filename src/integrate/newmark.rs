@@ -75,15 +75,7 @@ pub const PREDICTOR_SLOPE: f64 = -0.5;
 /// Rebuild the step matrix when Newton contracts by less than this.
 pub const REFRESH_RATIO: f64 = 0.4;
 use super::record::Stats;
-
-/// The state at one instant.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct State {
-    pub t: f64,
-    pub w: DofVec,
-    pub wd: DofVec,
-    pub wdd: DofVec,
-}
+pub use super::state::State;
 
 /// Newmark parameters and the Newton stopping rule.
 #[derive(Clone, Copy, Debug)]

@@ -70,7 +70,9 @@ use nalgebra::{DMatrix, DVector};
 
 use super::anderson::Anderson;
 use super::cycle::{march, CycleError, Marched, Monodromy, Options, Sens, NX};
-use super::newmark::{Jacobian, Newmark, State};
+use super::newmark::{Jacobian, Newmark};
+pub use super::state::Scale;
+use super::state::State;
 use super::record::Stats;
 use crate::params::Acceleration;
 use super::dynamics::Dynamics;
@@ -189,52 +191,6 @@ pub struct Periodic {
     /// fell back to it).
     pub solver: Acceleration,
     pub stats: Stats,
-}
-
-/// The scaling of X: angles in rad, rates / 2πf, u / R.
-#[derive(Clone, Copy, Debug)]
-pub struct Scale {
-    pub rate: f64,
-    pub span: f64,
-}
-
-impl Scale {
-    pub fn of(model: &impl Dynamics) -> Scale {
-        Scale {
-            rate: 2.0 * std::f64::consts::PI / model.period(),
-            span: model.length_scale(),
-        }
-    }
-
-    /// Unscaled X_i = factor(i) · scaled X_i.
-    pub fn factor(&self, i: usize) -> f64 {
-        let u = if i % NDOF == dof::U { self.span } else { 1.0 };
-        if i < NDOF {
-            u
-        } else {
-            u * self.rate
-        }
-    }
-
-    pub fn pack(&self, w: &DofVec, wd: &DofVec) -> DVector<f64> {
-        DVector::from_fn(NX, |i, _| if i < NDOF { w[i] } else { wd[i - NDOF] })
-            .component_div(&self.factors())
-    }
-
-    pub fn unpack(&self, x: &DVector<f64>) -> (DofVec, DofVec) {
-        let w = DofVec::from_fn(|i, _| x[i] * self.factor(i));
-        let wd = DofVec::from_fn(|i, _| x[NDOF + i] * self.factor(NDOF + i));
-        (w, wd)
-    }
-
-    fn factors(&self) -> DVector<f64> {
-        DVector::from_fn(NX, |i, _| self.factor(i))
-    }
-
-    /// The monodromy in scaled coordinates, D⁻¹ M D.
-    pub fn monodromy(&self, m: &Monodromy) -> DMatrix<f64> {
-        DMatrix::from_fn(NX, NX, |i, j| m[(i, j)] * self.factor(j) / self.factor(i))
-    }
 }
 
 /// The cycle-start state of rest in the neutral position (the rigid thorax

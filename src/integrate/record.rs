@@ -4,7 +4,7 @@
 
 use serde::Serialize;
 
-use super::newmark::State;
+use super::state::State;
 use crate::physics::dof;
 use crate::physics::model::Model;
 
