@@ -17,15 +17,15 @@ use std::time::Instant;
 use csv::StringRecord;
 use plotters::prelude::*;
 
-use flapopt::io::map_plot::{write_map, write_sweep_plots};
-use flapopt::io::output::{timeseries_columns, write_columns_csv};
-use flapopt::io::plot::{draw_legend, ensure_font, FAMILY};
-use flapopt::io::sweep_problem::Sweep;
-use flapopt::io::sweep_table::{human, sweep_header, sweep_row, SweepTable};
-use flapopt::io::timeseries_plot::{cycle_fraction_and_downstrokes, draw_downstrokes};
 use flapopt::physics::model::Model;
 use flapopt::physics::{dof, DofVec};
+use flapopt::plot::map::{write_map, write_sweep_plots};
+use flapopt::plot::style::{draw_legend, ensure_font, FAMILY};
+use flapopt::plot::timeseries::{cycle_fraction_and_downstrokes, draw_downstrokes};
+use flapopt::problem::sweep::Sweep;
 use flapopt::study::{Axis, Grid, Quantity, Shard};
+use flapopt::table::sweep::{human, sweep_header, sweep_row, SweepTable};
+use flapopt::table::timeseries::{timeseries_columns, write_columns_csv};
 use flapopt::{
     optimize, parse_overrides, simulate, DesignVariable, Method, Params, ProblemFile, Settings,
     SimResult,

@@ -11,8 +11,8 @@
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::time::Instant;
 
-use flapopt::io::sweep_problem::Sweep;
-use flapopt::io::{parse_overrides, ProblemFile};
+use flapopt::problem::sweep::Sweep;
+use flapopt::problem::{parse_overrides, ProblemFile};
 use flapopt::study::{Axis, Grid, Shard};
 
 fn load_average() -> String {

@@ -16,8 +16,8 @@
 
 use std::time::Instant;
 
-use flapopt::io::sweep_problem::Sweep;
-use flapopt::io::{parse_overrides, ProblemFile};
+use flapopt::problem::sweep::Sweep;
+use flapopt::problem::{parse_overrides, ProblemFile};
 use flapopt::study::{Axis, Grid, Shard};
 use flapopt::{simulate, simulate_from, PeriodicState};
 

@@ -2,9 +2,9 @@
 //! converts into [`Error`], so a program can use `?` throughout.
 
 use crate::design::DesignError;
-use crate::io::ProblemError;
 use crate::optimize::OptError;
 use crate::params::ParamError;
+use crate::problem::ProblemError;
 use crate::simulate::SimError;
 
 /// Any error of the library's entry points.

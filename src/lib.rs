@@ -43,7 +43,12 @@
 //! - `optimize`: generic constrained optimizers (they never see the wing);
 //! - `design`: the wing design problem (`[optimize]`, `[vehicle]`);
 //! - `study`: parameter sweeps over a grid, sharded for job arrays;
-//! - `io`: problem files, overrides, JSON/CSV/plot output;
+//! - `problem`: problem files and `--set` overrides, turned into a model;
+//! - `format`: numbers for people (three significant figures and a unit);
+//! - `output`: the output directory and atomic writes shared by every file;
+//! - `report`: text summaries and `summary.json`;
+//! - `table`: CSV tables, the resume journal and sweep shards;
+//! - `plot`: the PNG pictures;
 //! - `cli`: the `flapopt` command line.
 
 /// Declares internal modules: `pub(crate)`, or public but hidden from the
@@ -65,7 +70,12 @@ macro_rules! internal {
 internal! {
     design;
     integrate;
-    io;
+    format;
+    output;
+    plot;
+    problem;
+    report;
+    table;
     /// Dense decompositions with bounded iterations.
     linalg;
     optimize;
@@ -91,7 +101,6 @@ pub use design::{
     Scale, VariableSpec, Vehicle, WingDesign,
 };
 pub use error::Error;
-pub use io::{parse_overrides, Override, ProblemError, ProblemFile};
 pub use optimize::{
     optimize, ConstrainedProblem, Evaluation, Method, OptError, OptResult, Record, Settings,
     StopReason,
@@ -100,6 +109,7 @@ pub use params::{
     Acceleration, Air, Drive, Hinge, Numerics, ParamError, Params, Thorax, ThoraxModel, Waveform,
     Wing,
 };
+pub use problem::{parse_overrides, Override, ProblemError, ProblemFile};
 pub use simulate::{
     simulate, simulate_from, Amplitudes, PeriodicState, SimError, SimResult, Stability, Stats,
     Status, TimeSeries,

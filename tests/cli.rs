@@ -318,7 +318,7 @@ fn shipped_problems_parse_and_validate() {
 
 #[test]
 fn embedded_default_is_the_benchmark_file() {
-    assert_eq!(flapopt::io::problem::HAWKMOTH_BENCHMARK, benchmark_text());
+    assert_eq!(flapopt::problem::HAWKMOTH_BENCHMARK, benchmark_text());
     let embedded = flapopt::ProblemFile::load(None, &[]).expect("default");
     let path = problem_path("hawkmoth_benchmark.toml");
     let file = flapopt::ProblemFile::load(Some(path.as_ref()), &[]).expect("file");

@@ -192,7 +192,7 @@ fn vehicle_report_agrees_with_its_time_series() {
 fn vehicle_problems_simulate_within_the_model() {
     for (name, mass) in [("nano_hummingbird.toml", 0.019), ("robobee.toml", 80e-6)] {
         let path = problem_path(name);
-        let p = flapopt::io::ProblemFile::load(Some(path.as_ref()), &[]).unwrap();
+        let p = flapopt::problem::ProblemFile::load(Some(path.as_ref()), &[]).unwrap();
         let d = p.design(None).unwrap();
         assert_eq!(
             d.constraints()[0].limit(),

@@ -57,7 +57,7 @@ fn no_two_modules_import_each_other() {
         "simulate",
         "integrate",
         "design",
-        "io",
+        "problem",
         "optimize",
         "physics",
     ] {

@@ -14,10 +14,10 @@
 //!   found in 100 evaluations, 18 of positive-power seeds 1–20 do, and
 //!   one seed gives the same history on 1 and 2 threads.
 
-use flapopt::io::problem::HAWKMOTH_BENCHMARK;
-use flapopt::io::{parse_overrides, ProblemFile};
 use flapopt::optimize::test_problems::{all, reference_settings, HsProblem};
 use flapopt::optimize::{cec2006, optimize, Method, OptResult, Settings};
+use flapopt::problem::HAWKMOTH_BENCHMARK;
+use flapopt::problem::{parse_overrides, ProblemFile};
 
 const BUDGET_2D: usize = 150;
 const BUDGET_G09: usize = 400;

@@ -11,9 +11,9 @@
 use std::path::Path;
 
 use flapopt::design::WingDesign;
-use flapopt::io::problem::ProblemFile;
-use flapopt::io::vehicle::VehicleReport;
 use flapopt::params::Params;
+use flapopt::problem::ProblemFile;
+use flapopt::report::vehicle::VehicleReport;
 use flapopt::simulate::{simulate, simulate_from, SimResult};
 
 /// One reported design: the problem file (`None`: the built-in benchmark)

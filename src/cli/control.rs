@@ -9,8 +9,8 @@ use clap::Args;
 use serde_json::Value;
 
 use super::CliError;
-use crate::io::journal::{Journal, Stamp};
-use crate::io::output::create_out_dir;
+use crate::output::create_out_dir;
+use crate::table::journal::{Journal, Stamp};
 
 /// `--threads` and `--resume`.
 #[derive(Debug, Args)]
@@ -65,7 +65,7 @@ impl Control {
 }
 
 /// The output directory of an `optimize` or `front` run: its stamp and
-/// its journal of evaluations (see `io::journal`).
+/// its journal of evaluations (see `table::journal`).
 pub struct RunDir {
     pub dir: PathBuf,
     stamp: Stamp,

@@ -20,12 +20,13 @@ use super::optimize::{run_logged, settings, RunArgs};
 use super::progress::Progress;
 use super::{CliError, Format, ProblemArgs};
 use crate::design::{DesignVariable, PowerMeasure, RunChoice};
-use crate::io::front::{front_text, write_front_csv, write_front_png, FrontRow};
-use crate::io::journal::Journal;
-use crate::io::output::{to_json, write_text, VERSION};
-use crate::io::{parse_overrides, ProblemFile};
 use crate::optimize::StopReason;
+use crate::output::{to_json, write_text, VERSION};
 use crate::params::ThoraxModel;
+use crate::plot::front::write_front_png;
+use crate::problem::{parse_overrides, ProblemFile};
+use crate::table::front::{front_text, write_front_csv, FrontRow};
+use crate::table::journal::Journal;
 
 #[derive(Debug, Args)]
 pub struct FrontArgs {

@@ -9,9 +9,9 @@ use clap::Args;
 
 use super::sweep::report;
 use super::{CliError, Format};
-use crate::io::map_plot::write_sweep_plots;
-use crate::io::output::{create_out_dir, VERSION};
-use crate::io::sweep_merge::{merge_shards, TABLE};
+use crate::output::{create_out_dir, VERSION};
+use crate::plot::map::write_sweep_plots;
+use crate::table::merge::{merge_shards, TABLE};
 
 #[derive(Debug, Args)]
 pub struct MergeArgs {

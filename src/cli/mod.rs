@@ -20,10 +20,10 @@ use std::path::PathBuf;
 use clap::{Args, Parser, Subcommand, ValueEnum};
 
 use crate::design::DesignError;
-use crate::io::output::OutputError;
-use crate::io::problem::DEFAULT_ORIGIN;
-use crate::io::sweep_problem::SweepError;
-use crate::io::{parse_overrides, ProblemError, ProblemFile};
+use crate::output::OutputError;
+use crate::problem::sweep::SweepError;
+use crate::problem::DEFAULT_ORIGIN;
+use crate::problem::{parse_overrides, ProblemError, ProblemFile};
 use crate::simulate::SimError;
 
 /// Spring design for flexible flapping wings.
@@ -106,9 +106,9 @@ pub enum CliError {
     #[error(transparent)]
     Sweep(#[from] SweepError),
     #[error(transparent)]
-    Merge(#[from] crate::io::sweep_merge::MergeError),
+    Merge(#[from] crate::table::merge::MergeError),
     #[error(transparent)]
-    Resume(#[from] crate::io::journal::ResumeError),
+    Resume(#[from] crate::table::journal::ResumeError),
     /// Stopped by Ctrl-C, with what was kept and how to continue.
     #[error("interrupted: {kept}; continue with: {resume}")]
     Interrupted { kept: String, resume: String },

@@ -10,14 +10,15 @@ use serde_json::json;
 use super::control::{interrupted, interruption, Control, RunDir};
 use super::{CliError, Format, ProblemArgs};
 use crate::design::{RunChoice, WingDesign, BUDGET_RULE, SEED_RULE};
-use crate::io::history::HistoryLog;
-use crate::io::journal::Journal;
-use crate::io::opt_report::{optimize_text, write_optimize_outputs, OptimizeReport, SeedsReport};
-use crate::io::output::{timeseries_columns, to_json, write_columns_csv, OutputError};
-use crate::io::timeseries_plot::write_timeseries_pngs;
-use crate::io::vehicle::VehicleReport;
 use crate::optimize::{Method, OptResult, Record, Runner, Settings, StopReason};
+use crate::output::{to_json, OutputError};
+use crate::plot::timeseries::write_timeseries_pngs;
+use crate::report::optimize::{optimize_text, write_optimize_outputs, OptimizeReport, SeedsReport};
+use crate::report::vehicle::VehicleReport;
 use crate::simulate::simulate;
+use crate::table::history::HistoryLog;
+use crate::table::journal::Journal;
+use crate::table::timeseries::{timeseries_columns, write_columns_csv};
 
 use super::progress::Progress;
 

@@ -5,10 +5,9 @@ use std::io::Write;
 use clap::Args;
 
 use super::{CliError, Format, ProblemArgs};
-use crate::io::output::{
-    create_out_dir, simulate_text, to_json, write_simulate_outputs, SimulateReport,
-};
-use crate::io::timeseries_plot::write_timeseries_pngs;
+use crate::output::{create_out_dir, to_json};
+use crate::plot::timeseries::write_timeseries_pngs;
+use crate::report::simulate::{simulate_text, write_simulate_outputs, SimulateReport};
 use crate::simulate::simulate;
 
 #[derive(Debug, Args)]

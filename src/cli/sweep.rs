@@ -13,14 +13,12 @@ use serde_json::json;
 use super::control::{begin_stamp, interrupted, interruption, Control};
 use super::progress::Progress;
 use super::{CliError, Format, ProblemArgs};
-use crate::io::map_plot::write_sweep_plots;
-use crate::io::output::{to_json, OutputError, VERSION};
-use crate::io::sweep_merge::{SweepDescriptor, TABLE};
-use crate::io::sweep_problem::Sweep;
-use crate::io::sweep_table::{
-    sweep_header, sweep_json, sweep_row, sweep_text, SweepCsv, SweepTable,
-};
+use crate::output::{to_json, OutputError, VERSION};
+use crate::plot::map::write_sweep_plots;
+use crate::problem::sweep::Sweep;
 use crate::study::{Axis, Grid, Shard};
+use crate::table::merge::{SweepDescriptor, TABLE};
+use crate::table::sweep::{sweep_header, sweep_json, sweep_row, sweep_text, SweepCsv, SweepTable};
 
 #[derive(Debug, Args)]
 pub struct SweepArgs {

@@ -505,8 +505,8 @@ impl ConstrainedProblem for WingDesign {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::io::problem::{BEETLE_VALIDATION, HAWKMOTH_BENCHMARK};
-    use crate::io::{parse_overrides, ProblemFile};
+    use crate::problem::{BEETLE_VALIDATION, HAWKMOTH_BENCHMARK};
+    use crate::problem::{parse_overrides, ProblemFile};
 
     fn problem(text: &str, sets: &[&str]) -> ProblemFile {
         ProblemFile::from_toml(text, "t", &parse_overrides(sets).unwrap()).unwrap()
@@ -629,7 +629,7 @@ mod tests {
         .design(None)
         .unwrap();
         assert_eq!(d.num_constraints(), 3);
-        let mut r = crate::io::output::tests::sample_result();
+        let mut r = crate::report::fixtures::tests::sample_result();
         // sample torque and power columns are 0, 1, 2, 3: peaks 3 and 3.
         let peaks = DriverPeaks::of(&r.final_cycle).unwrap();
         assert_eq!((peaks.torque_nm, peaks.power_w), (3.0, 3.0));
@@ -653,7 +653,7 @@ mod tests {
             .design(None)
             .unwrap();
         assert_eq!(d.num_constraints(), 2);
-        let mut r = crate::io::output::tests::sample_result();
+        let mut r = crate::report::fixtures::tests::sample_result();
         // The sample orbit's largest multiplier is 0.63: g = 1 − 0.63.
         assert!((d.assess(&r).unwrap().constraints[1] - 0.37).abs() < 1e-12);
         r.stability.max_floquet_modulus = 1.2;
@@ -715,7 +715,7 @@ mod tests {
     #[test]
     fn assessment_of_a_result() {
         let d = problem(HAWKMOTH_BENCHMARK, &[]).design(None).unwrap();
-        let mut r = crate::io::output::tests::sample_result();
+        let mut r = crate::report::fixtures::tests::sample_result();
         let e = d.assess(&r).unwrap();
         assert!((e.objective - 0.021 / 0.05).abs() < 1e-12);
         assert!((e.constraints[0] - (0.021 / 0.02 - 1.0)).abs() < 1e-12);

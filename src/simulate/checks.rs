@@ -164,7 +164,7 @@ fn energy_balance(r: &SimResult, air: bool) -> Option<Violation> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::io::output::tests::sample_result;
+    use crate::report::fixtures::tests::sample_result;
 
     /// The sample result with P̄ = D̄ (to `rel`), 400 steps per cycle and
     /// small elastic angles: it passes every check.

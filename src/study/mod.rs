@@ -1,6 +1,6 @@
 //! Design studies over many simulations: parameter sweeps on a grid, in
 //! shards for job arrays. (Building each point's parameters from a problem
-//! file is `io::sweep_problem`; the files and pictures are `io` too.)
+//! file is `problem::sweep`; its files and pictures are `table` and `plot`.)
 
 pub mod grid;
 pub mod sweep;

@@ -1,7 +1,7 @@
 //! Running a sweep: one simulation per grid point, in parallel on a local
 //! rayon pool, each point handed to a callback as it completes (nothing but
 //! its cycle means is kept). How a point's parameters are built from the
-//! problem file is `io::sweep_problem`'s business.
+//! problem file is `problem::sweep`'s business.
 
 use rayon::prelude::*;
 

@@ -13,9 +13,9 @@ use plotters::coord::ranged1d::{DefaultFormatting, KeyPointHint};
 use plotters::coord::types::RangedCoordf64;
 use plotters::prelude::*;
 
-use super::output::OutputError;
-use super::plot::{draw_legend, ensure_font, FAMILY};
-use super::sweep_table::{human, SweepTable};
+use crate::output::OutputError;
+use super::style::{draw_legend, ensure_font, FAMILY};
+use crate::table::sweep::{human, SweepTable};
 use crate::design::Scale;
 use crate::study::{Axis, Quantity, QUANTITIES};
 

@@ -1,5 +1,5 @@
-//! Problem files: the one place that turns TOML text into a model's
-//! [`Params`] (plus the optional `[optimize]` and `[vehicle]` sections).
+//! [`ProblemFile`]: a problem file's text loaded into a model's [`Params`]
+//! (plus the optional `[optimize]` and `[vehicle]` sections).
 //!
 //! Pipeline: read → parse as a TOML table → check every key → apply
 //! `--set section.key=value` overrides to the table → typed deserialisation
@@ -7,15 +7,16 @@
 //! and what is allowed.
 
 use std::path::Path;
-use std::str::FromStr;
 
 use serde::de::DeserializeOwned;
 use serde::Serialize;
 use toml::{Table, Value};
 
+use super::error::ProblemError;
+use super::keys::check_keys;
+use super::overrides::{apply, Override};
 use crate::design::{DesignError, OptimizeSpec, Vehicle, WingDesign, INTEGER_RULES};
-use crate::io::fields::field_names;
-use crate::params::{Air, Drive, Hinge, Numerics, ParamError, Params, Thorax, Wing};
+use crate::params::Params;
 
 /// The benchmark problem (hawkmoth-like wing); the default problem.
 pub const HAWKMOTH_BENCHMARK: &str = include_str!("../../problems/hawkmoth_benchmark.toml");
@@ -23,9 +24,6 @@ pub const HAWKMOTH_BENCHMARK: &str = include_str!("../../problems/hawkmoth_bench
 pub const BEETLE_VALIDATION: &str = include_str!("../../problems/beetle_validation.toml");
 /// How the embedded default is named in messages.
 pub const DEFAULT_ORIGIN: &str = "built-in hawkmoth_benchmark.toml";
-
-/// Sections beyond the model's [`Params`].
-const EXTRA_SECTIONS: [&str; 2] = ["optimize", "vehicle"];
 
 /// A parsed, validated problem file.
 #[derive(Clone, Debug, PartialEq, Serialize)]
@@ -61,158 +59,6 @@ impl Default for Params {
     fn default() -> Self {
         Params::hawkmoth_benchmark()
     }
-}
-
-/// Why a problem file (or an override) was rejected.
-#[derive(Clone, Debug, PartialEq, thiserror::Error)]
-#[non_exhaustive]
-pub enum ProblemError {
-    /// The file could not be read.
-    #[error("cannot read problem file {path}: {reason}")]
-    Read {
-        /// The path given.
-        path: String,
-        /// The operating system's reason.
-        reason: String,
-    },
-    #[error("{origin}: malformed TOML at line {line}, column {column}: {message}")]
-    /// Not valid TOML.
-    Syntax {
-        /// The file (or the built-in problem) named in messages.
-        origin: String,
-        /// 1-based line of the error.
-        line: usize,
-        /// 1-based column of the error.
-        column: usize,
-        /// The parser's message, on one line.
-        message: String,
-    },
-    #[error("{origin}: unknown key `{key}`{via}; allowed keys {scope}: {allowed}")]
-    /// A key the schema does not have.
-    UnknownKey {
-        /// The file named in messages.
-        origin: String,
-        /// The unknown key.
-        key: String,
-        /// Where the key came from when not from the file (`--set ...`).
-        via: String,
-        /// "at the top level" or "in `[section]`".
-        scope: String,
-        /// The keys allowed there.
-        allowed: String,
-    },
-    #[error("{origin}: {location}{message}")]
-    /// A value of the wrong type or form, or a missing key.
-    Schema {
-        /// The file named in messages.
-        origin: String,
-        /// `dotted.key: ` or empty at the top level.
-        location: String,
-        /// What is wrong.
-        message: String,
-    },
-    /// A `--set` override that is not `section.key=value`.
-    #[error("--set {text}: {reason}")]
-    BadOverride {
-        /// The override as given.
-        text: String,
-        /// What is wrong with it.
-        reason: String,
-    },
-    /// A value outside its allowed range.
-    #[error("{origin}: {error}")]
-    Invalid {
-        /// The file named in messages.
-        origin: String,
-        /// The field, value and allowed range.
-        error: ParamError,
-    },
-}
-
-/// One `--set section.key=value` override.
-#[derive(Clone, Debug, PartialEq)]
-pub struct Override {
-    /// Dotted key, split: `["wing", "span_m"]`.
-    pub key: Vec<String>,
-    pub value: Value,
-    /// The argument as given.
-    pub text: String,
-}
-
-impl FromStr for Override {
-    type Err = ProblemError;
-
-    fn from_str(text: &str) -> Result<Self, ProblemError> {
-        let bad = |reason: &str| ProblemError::BadOverride {
-            text: text.to_string(),
-            reason: reason.to_string(),
-        };
-        let (key, value) = text
-            .split_once('=')
-            .ok_or_else(|| bad("expected section.key=value"))?;
-        let key: Vec<String> = key.trim().split('.').map(str::to_string).collect();
-        let bare = |s: &str| {
-            !s.is_empty()
-                && s.chars()
-                    .all(|c| c.is_ascii_alphanumeric() || c == '_' || c == '-')
-        };
-        if key.len() < 2 || !key.iter().all(|k| bare(k)) {
-            return Err(bad("the key must be section.key (e.g. wing.span_m)"));
-        }
-        let value = value.trim();
-        if value.is_empty() {
-            return Err(bad("missing value after `=`"));
-        }
-        Ok(Override {
-            key,
-            value: parse_value(value).ok_or_else(|| {
-                bad("the value must be a TOML number, string or boolean, or a bare word")
-            })?,
-            text: text.to_string(),
-        })
-    }
-}
-
-/// A TOML value, or a bare word (`rigid`) taken as a string.
-fn parse_value(text: &str) -> Option<Value> {
-    if !text.contains(['\n', '\r']) {
-        if let Ok(mut t) = format!("v = {text}").parse::<Table>() {
-            if t.len() == 1 {
-                return t.remove("v");
-            }
-        }
-    }
-    let word = text.starts_with(|c: char| c.is_ascii_alphabetic())
-        && text
-            .chars()
-            .all(|c| c.is_ascii_alphanumeric() || c == '_' || c == '-');
-    word.then(|| Value::String(text.to_string()))
-}
-
-/// Parse every `--set` argument.
-pub fn parse_overrides<S: AsRef<str>>(args: &[S]) -> Result<Vec<Override>, ProblemError> {
-    args.iter().map(|a| a.as_ref().parse()).collect()
-}
-
-/// The keys a section accepts, or `None` for an unknown section.
-fn section_keys(section: &str) -> Option<&'static [&'static str]> {
-    Some(match section {
-        "wing" => field_names::<Wing>(),
-        "hinge" => field_names::<Hinge>(),
-        "thorax" => field_names::<Thorax>(),
-        "drive" => field_names::<Drive>(),
-        "air" => field_names::<Air>(),
-        "numerics" => field_names::<Numerics>(),
-        "optimize" => field_names::<OptimizeSpec>(),
-        "vehicle" => field_names::<Vehicle>(),
-        _ => return None,
-    })
-}
-
-fn top_level_keys() -> Vec<&'static str> {
-    let mut keys = field_names::<Params>().to_vec();
-    keys.extend(EXTRA_SECTIONS);
-    keys
 }
 
 impl ProblemFile {
@@ -303,75 +149,6 @@ impl ProblemFile {
     }
 }
 
-/// Every top-level key is a known section and every key in a section is known.
-fn check_keys(table: &Table, origin: &str) -> Result<(), ProblemError> {
-    for (section, value) in table {
-        let keys = section_keys(section).ok_or_else(|| unknown(origin, &[section], ""))?;
-        if let Value::Table(inner) = value {
-            if let Some(key) = inner.keys().find(|k| !keys.contains(&k.as_str())) {
-                return Err(unknown(origin, &[section, key], ""));
-            }
-        }
-    }
-    Ok(())
-}
-
-/// The unknown-key error for `path` (section, or section and key).
-fn unknown<S: AsRef<str>>(origin: &str, path: &[S], via: &str) -> ProblemError {
-    let path: Vec<&str> = path.iter().map(AsRef::as_ref).collect();
-    let (scope, allowed) = match path.as_slice() {
-        [_] => ("at the top level".to_string(), top_level_keys()),
-        [section, ..] => (
-            format!("in [{section}]"),
-            section_keys(section).unwrap_or_default().to_vec(),
-        ),
-        [] => (String::new(), Vec::new()),
-    };
-    ProblemError::UnknownKey {
-        origin: origin.to_string(),
-        key: path.join("."),
-        via: via.to_string(),
-        scope,
-        allowed: allowed.join(", "),
-    }
-}
-
-/// Set one override in the raw table (before typed deserialisation).
-fn apply(table: &mut Table, o: &Override, origin: &str) -> Result<(), ProblemError> {
-    let via = format!(" (from --set {})", o.text);
-    let bad = |reason: String| ProblemError::BadOverride {
-        text: o.text.clone(),
-        reason,
-    };
-    let (section, rest) = match o.key.split_first() {
-        Some((s, rest)) if !rest.is_empty() => (s, rest),
-        _ => return Err(bad("the key must be section.key".to_string())),
-    };
-    let keys = section_keys(section).ok_or_else(|| unknown(origin, &o.key[..1], &via))?;
-    if !keys.contains(&rest[0].as_str()) {
-        return Err(unknown(origin, &o.key[..2], &via));
-    }
-    let mut current = table
-        .entry(section.as_str())
-        .or_insert_with(|| Value::Table(Table::new()));
-    for (depth, name) in rest.iter().enumerate() {
-        let Value::Table(t) = current else {
-            return Err(bad(format!(
-                "`{}` is not a table",
-                o.key[..=depth].join(".")
-            )));
-        };
-        if depth + 1 == rest.len() {
-            t.insert(name.clone(), o.value.clone());
-            return Ok(());
-        }
-        current = t
-            .entry(name.as_str())
-            .or_insert_with(|| Value::Table(Table::new()));
-    }
-    Ok(())
-}
-
 /// Typed deserialisation of `value`, found at dotted `prefix`.
 fn typed<T: DeserializeOwned>(value: Value, prefix: &str, origin: &str) -> Result<T, ProblemError> {
     T::deserialize(value).map_err(|e| {
@@ -420,6 +197,7 @@ fn line_column(text: &str, offset: usize) -> (usize, usize) {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::problem::parse_overrides;
 
     fn default_with(sets: &[&str]) -> Result<ProblemFile, ProblemError> {
         let o = parse_overrides(sets)?;
@@ -460,13 +238,6 @@ mod tests {
             let p = ProblemFile::from_toml(text, "t", &[]).unwrap();
             let again = ProblemFile::from_toml(&toml::to_string(&p).unwrap(), "t", &[]).unwrap();
             assert_eq!(p, again);
-        }
-    }
-
-    #[test]
-    fn every_section_has_a_key_list() {
-        for s in top_level_keys() {
-            assert!(section_keys(s).is_some_and(|k| !k.is_empty()), "{s}");
         }
     }
 

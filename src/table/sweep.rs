@@ -19,7 +19,7 @@ use csv::StringRecord;
 use serde_json::{Map, Value};
 
 use super::journal::{complete_lines, read_if_present};
-use super::output::{write_csv_atomic, OutputError};
+use crate::output::{write_csv_atomic, OutputError};
 use crate::study::{Axis, PointResult, QUANTITIES};
 
 /// The columns of `sweep.csv` for `axes`.

@@ -4,7 +4,7 @@ use std::fs::File;
 use std::path::{Path, PathBuf};
 use std::sync::Mutex;
 
-use super::output::{write_csv_atomic, OutputError};
+use crate::output::{write_csv_atomic, OutputError};
 use crate::design::WingDesign;
 use crate::optimize::Evaluation;
 use crate::optimize::OptResult;
@@ -128,8 +128,8 @@ pub fn write_history_csv(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::io::fixtures::tests::sample_run;
-    use crate::io::problem::{ProblemFile, HAWKMOTH_BENCHMARK};
+    use crate::report::fixtures::tests::sample_run;
+    use crate::problem::{ProblemFile, HAWKMOTH_BENCHMARK};
 
     /// Rows logged one by one are on disk at once (before the run ends) and
     /// equal the rows of the finished run's history.csv.

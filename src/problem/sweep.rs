@@ -6,7 +6,9 @@ use std::ops::Range;
 
 use toml::Value;
 
-use super::{Override, ProblemError, ProblemFile};
+use super::error::ProblemError;
+use super::file::ProblemFile;
+use super::overrides::Override;
 use crate::design::Scale;
 use crate::params::Params;
 use crate::study::{point_result, run_points, Axis, Grid, PointResult, Shard, ThreadsError};
@@ -170,7 +172,7 @@ fn axis_text(axis: &Axis) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::io::problem::HAWKMOTH_BENCHMARK;
+    use crate::problem::HAWKMOTH_BENCHMARK;
 
     fn sweep(x: &str, y: Option<&str>) -> Result<Sweep, SweepError> {
         let problem = ProblemFile::from_toml(HAWKMOTH_BENCHMARK, "t", &[]).unwrap();

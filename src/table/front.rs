@@ -1,15 +1,13 @@
-//! The lift-constrained efficiency front: its rows, `front.csv`, `front.png`
-//! and the text table.
+//! The lift-constrained efficiency front: its rows, `front.csv` and the
+//! text table (`front.png` is drawn by the plot module).
 
 use std::fmt::Write as _;
 use std::path::Path;
 
-use plotters::prelude::*;
 use serde::Serialize;
 
-use super::format::{qty, variable};
-use super::output::{write_csv_atomic, OutputError};
-use super::plot::{chart, draw_legend, ensure_font, mesh, tick_decimals, SERIES};
+use crate::output::{write_csv_atomic, OutputError};
+use crate::format::{qty, variable};
 use crate::design::DesignVariable;
 use crate::params::ThoraxModel;
 
@@ -34,7 +32,7 @@ pub struct FrontRow {
     pub design_from_min_lift_n: f64,
 }
 
-fn thorax_name(t: ThoraxModel) -> &'static str {
+pub(crate) fn thorax_name(t: ThoraxModel) -> &'static str {
     match t {
         ThoraxModel::Rigid => "rigid",
         ThoraxModel::Compliant => "compliant",
@@ -116,107 +114,20 @@ pub fn front_text(rows: &[FrontRow]) -> String {
     t
 }
 
-/// Size of `front.png` (pixels).
-pub const FRONT_SIZE: (u32, u32) = (960, 560);
-
-/// Draw `front.png`: best PL against required lift, one line per thorax;
-/// lifts without a feasible design are crosses in the thorax's colour on
-/// the lower axis.
-pub fn write_front_png(path: &Path, rows: &[FrontRow], title: &str) -> Result<(), OutputError> {
-    ensure_font().map_err(|e| OutputError::write(path, e))?;
-    draw_front(path, rows, title).map_err(|e| OutputError::write(path, e))
-}
-
-fn draw_front(
-    path: &Path,
-    rows: &[FrontRow],
-    title: &str,
-) -> Result<(), Box<dyn std::error::Error>> {
-    let feasible_pl = |r: &FrontRow| r.lift_per_power_n_per_w.filter(|_| r.feasible);
-    let (x_lo, x_hi) = rows
-        .iter()
-        .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), r| {
-            (l.min(r.min_lift_n), h.max(r.min_lift_n))
-        });
-    let (y_lo, y_hi) = rows
-        .iter()
-        .filter_map(feasible_pl)
-        .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), v| {
-            (l.min(v), h.max(v))
-        });
-    let (y_lo, y_hi) = if y_lo.is_finite() {
-        let pad = ((y_hi - y_lo) * 0.1).max(y_hi.abs() * 0.05).max(1e-12);
-        ((y_lo - pad).max(0.0), y_hi + pad)
-    } else {
-        (0.0, 1.0)
-    };
-    let (x_lo, x_hi) = if x_lo.is_finite() && x_hi > x_lo {
-        let pad = (x_hi - x_lo) * 0.04;
-        (x_lo - pad, x_hi + pad)
-    } else {
-        (0.0, 1.0)
-    };
-    // Lifts in mN when below 1 N.
-    let (unit, scale) = if x_hi < 1.0 { ("mN", 1e3) } else { ("N", 1.0) };
-
-    let root = BitMapBackend::new(path, FRONT_SIZE).into_drawing_area();
-    root.fill(&WHITE)?;
-    let mut chart = chart(&root, title, x_lo * scale..x_hi * scale, y_lo..y_hi)?;
-    let x_desc = format!("required mean lift per wing ({unit})");
-    let (xd, yd) = (
-        tick_decimals((x_hi - x_lo) * scale),
-        tick_decimals(y_hi - y_lo),
-    );
-    mesh(&mut chart, &x_desc, "best lift per power PL (N/W)")
-        .x_label_formatter(&|v| format!("{v:.xd$}"))
-        .y_label_formatter(&|v| format!("{v:.yd$}"))
-        .draw()?;
-    for (i, thorax) in [ThoraxModel::Compliant, ThoraxModel::Rigid]
-        .into_iter()
-        .enumerate()
-    {
-        let mine: Vec<&FrontRow> = rows.iter().filter(|r| r.thorax == thorax).collect();
-        if mine.is_empty() {
-            continue;
-        }
-        let colour = SERIES[i];
-        let points: Vec<(f64, f64)> = mine
-            .iter()
-            .filter_map(|r| Some((r.min_lift_n * scale, feasible_pl(r)?)))
-            .collect();
-        let name = format!("{} thorax", thorax_name(thorax));
-        chart
-            .draw_series(LineSeries::new(points.clone(), colour.stroke_width(3)))?
-            .label(name)
-            .legend(move |(x, y)| {
-                PathElement::new(vec![(x, y), (x + 20, y)], colour.stroke_width(3))
-            });
-        chart.draw_series(points.iter().map(|&p| Circle::new(p, 5, colour.filled())))?;
-        let missing: Vec<f64> = mine
-            .iter()
-            .filter(|r| feasible_pl(r).is_none())
-            .map(|r| r.min_lift_n * scale)
-            .collect();
-        if !missing.is_empty() {
-            let y = y_lo + (y_hi - y_lo) * (0.03 + 0.04 * i as f64);
-            let style = colour.stroke_width(3);
-            chart
-                .draw_series(missing.into_iter().map(|x| Cross::new((x, y), 7, style)))?
-                .label(format!(
-                    "no feasible design ({} thorax)",
-                    thorax_name(thorax)
-                ))
-                .legend(move |(x, y)| Cross::new((x + 10, y), 6, style));
-        }
-    }
-    draw_legend(&mut chart, SeriesLabelPosition::UpperRight)?;
-    root.present()?;
-    Ok(())
-}
-
 #[cfg(test)]
-mod tests {
+pub(crate) mod tests {
     use super::*;
+
+    /// Four rows: both thoraxes at two lifts, the compliant one infeasible
+    /// at the higher lift.
+    pub(crate) fn sample_rows() -> Vec<FrontRow> {
+        vec![
+            row(ThoraxModel::Compliant, 0.01, Some(0.3)),
+            row(ThoraxModel::Compliant, 0.02, None),
+            row(ThoraxModel::Rigid, 0.01, Some(0.25)),
+            row(ThoraxModel::Rigid, 0.02, Some(0.2)),
+        ]
+    }
 
     fn row(thorax: ThoraxModel, lift: f64, pl: Option<f64>) -> FrontRow {
         FrontRow {
@@ -236,15 +147,10 @@ mod tests {
     }
 
     #[test]
-    fn csv_png_and_text() {
+    fn csv_and_text() {
         let dir = std::env::temp_dir().join(format!("flapopt-front-{}", std::process::id()));
         std::fs::create_dir_all(&dir).unwrap();
-        let rows = vec![
-            row(ThoraxModel::Compliant, 0.01, Some(0.3)),
-            row(ThoraxModel::Compliant, 0.02, None),
-            row(ThoraxModel::Rigid, 0.01, Some(0.25)),
-            row(ThoraxModel::Rigid, 0.02, Some(0.2)),
-        ];
+        let rows = sample_rows();
         let cols = [
             DesignVariable::KAlpha,
             DesignVariable::KPhi,
@@ -261,7 +167,6 @@ mod tests {
         );
         assert_eq!(lines.len(), 5);
         assert_eq!(lines[2], "compliant,0.02,0.0005,,60,0.02,,,7,false,0.02");
-        write_front_png(&dir.join("front.png"), &rows, "t").unwrap();
         let text = front_text(&rows);
         assert!(text.contains("no feasible design"), "{text}");
         assert!(text.contains("PL 0.250 N/W"), "{text}");

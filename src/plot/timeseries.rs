@@ -10,8 +10,8 @@ use std::path::{Path, PathBuf};
 use plotters::coord::types::RangedCoordf64;
 use plotters::prelude::*;
 
-use super::output::OutputError;
-use super::plot::{chart, draw_legend, ensure_font, mesh, tick_decimals, SERIES};
+use crate::output::OutputError;
+use super::style::{chart, draw_legend, ensure_font, mesh, tick_decimals, SERIES};
 use crate::simulate::TimeSeries;
 
 /// Size of every time-history PNG (pixels).

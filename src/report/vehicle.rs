@@ -6,7 +6,7 @@ use std::fmt::Write as _;
 
 use serde::Serialize;
 
-use super::format::{deg, qty, sig3};
+use crate::format::{deg, qty, sig3};
 use crate::design::{DriverPeaks, PowerMeasure, Vehicle};
 use crate::params::{Params, ThoraxModel};
 use crate::simulate::SimResult;
@@ -181,12 +181,12 @@ pub fn vehicle_text(v: &VehicleReport) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::io::output::tests::sample_result;
-    use crate::io::problem::HAWKMOTH_BENCHMARK;
+    use crate::report::fixtures::tests::sample_result;
+    use crate::problem::HAWKMOTH_BENCHMARK;
 
     #[test]
     fn totals_follow_from_one_wing() {
-        let p = crate::io::ProblemFile::from_toml(HAWKMOTH_BENCHMARK, "t", &[])
+        let p = crate::problem::ProblemFile::from_toml(HAWKMOTH_BENCHMARK, "t", &[])
             .unwrap()
             .params;
         let v = Vehicle {

@@ -21,8 +21,7 @@ use std::sync::Mutex;
 use serde::{Deserialize, Serialize};
 use serde_json::Value;
 
-use super::output::{to_json, write_text, OutputError, VERSION};
-use super::sweep_merge::first_difference;
+use crate::output::{to_json, write_text, OutputError, VERSION};
 use crate::design::WingDesign;
 use crate::optimize::{Evaluation, Record};
 use crate::simulate::SimResult;
@@ -311,10 +310,35 @@ pub fn complete_lines(text: &str) -> impl Iterator<Item = &str> {
     whole.lines().filter(|l| !l.is_empty())
 }
 
+/// The first leaf path where two JSON values differ, with both values.
+pub(crate) fn first_difference(a: &Value, b: &Value, path: &str) -> Option<String> {
+    let join = |k: &str| {
+        if path.is_empty() {
+            k.to_string()
+        } else {
+            format!("{path}.{k}")
+        }
+    };
+    match (a, b) {
+        (Value::Object(x), Value::Object(y)) => {
+            let keys: std::collections::BTreeSet<&String> = x.keys().chain(y.keys()).collect();
+            keys.into_iter().find_map(|k| {
+                first_difference(
+                    x.get(k).unwrap_or(&Value::Null),
+                    y.get(k).unwrap_or(&Value::Null),
+                    &join(k),
+                )
+            })
+        }
+        _ if a == b => None,
+        _ => Some(format!("{path} ({a} vs {b})")),
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::io::problem::{ProblemFile, HAWKMOTH_BENCHMARK};
+    use crate::problem::{ProblemFile, HAWKMOTH_BENCHMARK};
     use crate::simulate::simulate;
     use serde_json::json;
 
@@ -333,7 +357,7 @@ mod tests {
         let problem = ProblemFile::from_toml(
             HAWKMOTH_BENCHMARK,
             "t",
-            &crate::io::parse_overrides(&[
+            &crate::problem::parse_overrides(&[
                 "numerics.strips=8".to_string(),
                 "numerics.steps_per_cycle=100".to_string(),
             ])
@@ -423,5 +447,18 @@ mod tests {
         let (_, resuming) = Stamp::begin(&dir, "sweep", fp, false).unwrap();
         assert!(!resuming);
         std::fs::remove_dir_all(&dir).ok();
+    }
+
+    #[test]
+    fn differences_name_the_leaf() {
+        let a = json!({"wing": {"span_m": 0.06, "e": 1}, "x": [1]});
+        let b = json!({"wing": {"span_m": 0.05, "e": 1}, "x": [1]});
+        assert_eq!(
+            first_difference(&a, &b, "").unwrap(),
+            "wing.span_m (0.06 vs 0.05)"
+        );
+        assert_eq!(first_difference(&a, &a, ""), None);
+        let c = json!({"wing": {"span_m": 0.06, "e": 1}});
+        assert_eq!(first_difference(&a, &c, "").unwrap(), "x ([1] vs null)");
     }
 }

@@ -7,12 +7,12 @@ use std::path::{Path, PathBuf};
 
 use serde::Serialize;
 
-use super::format::{qty, sig3, variable_by_key};
-use super::history::write_history_csv;
-use super::output::{create_out_dir, to_json, write_text, OutputError, VERSION};
-use super::plot::write_convergence_png;
+use crate::format::{qty, sig3, variable_by_key};
+use crate::table::history::write_history_csv;
+use crate::output::{create_out_dir, to_json, write_text, OutputError, VERSION};
+use crate::plot::convergence::write_convergence_png;
 use super::vehicle::{vehicle_text, VehicleReport};
-use super::ProblemFile;
+use crate::problem::ProblemFile;
 use crate::design::{
     BetterStep, Constraint, OnBound, PowerMeasure, RunChoice, Sensitivity, WingDesign,
 };
@@ -509,8 +509,8 @@ pub fn write_optimize_outputs(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::io::fixtures::tests::sample_run;
-    use crate::io::problem::HAWKMOTH_BENCHMARK;
+    use crate::report::fixtures::tests::sample_run;
+    use crate::problem::HAWKMOTH_BENCHMARK;
 
     #[test]
     fn writes_the_output_directory() {

@@ -12,9 +12,10 @@ use std::path::{Path, PathBuf};
 use serde::{Deserialize, Serialize};
 use serde_json::Value;
 
-use super::output::{to_json, write_text, OutputError, VERSION};
-use super::sweep_problem::Sweep;
-use super::sweep_table::{row_index, sweep_header, SweepTable};
+use crate::output::{to_json, write_text, OutputError, VERSION};
+use super::journal::first_difference;
+use crate::problem::sweep::Sweep;
+use super::sweep::{row_index, sweep_header, SweepTable};
 use crate::study::{Axis, Shard};
 
 /// The descriptor file's name.
@@ -174,31 +175,6 @@ impl SweepDescriptor {
     }
 }
 
-/// The first leaf path where two JSON values differ, with both values.
-pub(crate) fn first_difference(a: &Value, b: &Value, path: &str) -> Option<String> {
-    let join = |k: &str| {
-        if path.is_empty() {
-            k.to_string()
-        } else {
-            format!("{path}.{k}")
-        }
-    };
-    match (a, b) {
-        (Value::Object(x), Value::Object(y)) => {
-            let keys: std::collections::BTreeSet<&String> = x.keys().chain(y.keys()).collect();
-            keys.into_iter().find_map(|k| {
-                first_difference(
-                    x.get(k).unwrap_or(&Value::Null),
-                    y.get(k).unwrap_or(&Value::Null),
-                    &join(k),
-                )
-            })
-        }
-        _ if a == b => None,
-        _ => Some(format!("{path} ({a} vs {b})")),
-    }
-}
-
 /// A whole sweep joined from its shards.
 #[derive(Debug)]
 pub struct Merged {
@@ -294,23 +270,4 @@ pub fn merge_shards(dirs: &[PathBuf]) -> Result<Merged, MergeError> {
         descriptor,
         table: SweepTable::new(header, rows),
     })
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-    use serde_json::json;
-
-    #[test]
-    fn differences_name_the_leaf() {
-        let a = json!({"wing": {"span_m": 0.06, "e": 1}, "x": [1]});
-        let b = json!({"wing": {"span_m": 0.05, "e": 1}, "x": [1]});
-        assert_eq!(
-            first_difference(&a, &b, "").unwrap(),
-            "wing.span_m (0.06 vs 0.05)"
-        );
-        assert_eq!(first_difference(&a, &a, ""), None);
-        let c = json!({"wing": {"span_m": 0.06, "e": 1}});
-        assert_eq!(first_difference(&a, &c, "").unwrap(), "x ([1] vs null)");
-    }
 }
