@@ -6,20 +6,7 @@ mod common;
 
 use std::path::Path;
 
-use common::{flapopt, problem_path, scratch};
-
-const SMALL: [&str; 4] = [
-    "--set",
-    "numerics.strips=10",
-    "--set",
-    "numerics.steps_per_cycle=100",
-];
-
-fn run_ok(args: &[&str]) -> common::Run {
-    let run = flapopt(args);
-    assert!(run.success, "{args:?}: {}", run.stderr);
-    run
-}
+use common::{flapopt, problem_path, run_ok, scratch, SMALL};
 
 /// Width and height of a PNG, after decoding every pixel.
 fn png_size(path: &Path) -> (u32, u32) {

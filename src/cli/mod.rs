@@ -2,6 +2,7 @@
 
 mod control;
 mod front;
+mod init;
 mod merge;
 mod optimize;
 pub mod progress;
@@ -9,6 +10,7 @@ mod simulate;
 mod sweep;
 
 pub use front::FrontArgs;
+pub use init::InitArgs;
 pub use merge::MergeArgs;
 pub use optimize::OptimizeArgs;
 pub use simulate::SimulateArgs;
@@ -62,6 +64,9 @@ pub enum Command {
     /// The lift-constrained efficiency front: best lift per power against the
     /// required lift, for the problem's thorax and the rigid one.
     Front(FrontArgs),
+    /// Write a commented problem file to start from: the benchmark, or with
+    /// --vehicle a vehicle skeleton with every assumption marked.
+    Init(InitArgs),
 }
 
 /// What every command takes: the problem, overrides, and where results go.
@@ -181,5 +186,6 @@ pub fn run(cli: &Cli, stdout: &mut dyn Write) -> Result<(), CliError> {
         Command::Sweep(args) => sweep::run(args, stdout),
         Command::Merge(args) => merge::run(args, stdout),
         Command::Front(args) => front::run(args, stdout),
+        Command::Init(args) => init::run(args, stdout),
     }
 }

@@ -22,6 +22,8 @@ use crate::params::Params;
 pub const HAWKMOTH_BENCHMARK: &str = include_str!("../../problems/hawkmoth_benchmark.toml");
 /// The rhinoceros-beetle hindwing validation case.
 pub const BEETLE_VALIDATION: &str = include_str!("../../problems/beetle_validation.toml");
+/// The vehicle skeleton that `flapopt init --vehicle` writes.
+pub const VEHICLE_TEMPLATE: &str = include_str!("../../problems/vehicle_template.toml");
 /// How the embedded default is named in messages.
 pub const DEFAULT_ORIGIN: &str = "built-in hawkmoth_benchmark.toml";
 
@@ -232,9 +234,21 @@ mod tests {
         assert_eq!(beetle.params.wing.youngs_modulus_pa, 30e6);
     }
 
+    /// The vehicle skeleton loads as written and sizes its wing for the
+    /// weight share of one wing: m g / wings.
+    #[test]
+    fn vehicle_template_loads_with_its_lift_requirement() {
+        let p = ProblemFile::from_toml(VEHICLE_TEMPLATE, "t", &[]).unwrap();
+        let v = p.vehicle.as_ref().unwrap();
+        assert_eq!((v.mass_kg, v.wings, v.lift_margin), (0.003, 2, 1.0));
+        assert_eq!(v.min_lift_n(), 0.003 * 9.81 / 2.0);
+        let design = p.design(None).unwrap();
+        assert_eq!(design.variables().len(), 3);
+    }
+
     #[test]
     fn written_problem_reads_back() {
-        for text in [HAWKMOTH_BENCHMARK, BEETLE_VALIDATION] {
+        for text in [HAWKMOTH_BENCHMARK, BEETLE_VALIDATION, VEHICLE_TEMPLATE] {
             let p = ProblemFile::from_toml(text, "t", &[]).unwrap();
             let again = ProblemFile::from_toml(&toml::to_string(&p).unwrap(), "t", &[]).unwrap();
             assert_eq!(p, again);

@@ -10,5 +10,7 @@ mod overrides;
 pub mod sweep;
 
 pub use error::ProblemError;
-pub use file::{ProblemFile, BEETLE_VALIDATION, DEFAULT_ORIGIN, HAWKMOTH_BENCHMARK};
+pub use file::{
+    ProblemFile, BEETLE_VALIDATION, DEFAULT_ORIGIN, HAWKMOTH_BENCHMARK, VEHICLE_TEMPLATE,
+};
 pub use overrides::{parse_overrides, Override};

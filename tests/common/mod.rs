@@ -25,6 +25,21 @@ pub fn flapopt(args: &[&str]) -> Run {
     }
 }
 
+/// Small numerics for runs that test the plumbing, not the physics.
+pub const SMALL: [&str; 4] = [
+    "--set",
+    "numerics.strips=10",
+    "--set",
+    "numerics.steps_per_cycle=100",
+];
+
+/// Run `flapopt` with `args`, which must succeed.
+pub fn run_ok(args: &[&str]) -> Run {
+    let run = flapopt(args);
+    assert!(run.success, "{args:?}: {}", run.stderr);
+    run
+}
+
 /// A fresh scratch directory for one test.
 pub fn scratch(name: &str) -> PathBuf {
     let dir = std::env::temp_dir().join(format!("flapopt-test-{}-{name}", std::process::id()));
