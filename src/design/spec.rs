@@ -12,6 +12,7 @@ use crate::params::Params;
 #[serde(deny_unknown_fields)]
 #[non_exhaustive]
 pub struct OptimizeSpec {
+    /// What the optimizer maximises.
     #[serde(default)]
     pub objective: Objective,
     /// Which mean power divides the lift in PL.
@@ -46,6 +47,7 @@ pub struct OptimizeSpec {
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub budget: Option<usize>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
+    /// Seed of the optimizer's random numbers; the optimizer's default when absent.
     pub seed: Option<u64>,
     /// The design variables, each with its box and scale.
     pub variables: BTreeMap<DesignVariable, VariableSpec>,
@@ -130,8 +132,11 @@ impl DesignVariable {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct VariableSpec {
+    /// Lower bound of the box, in the variable's unit.
     pub min: f64,
+    /// Upper bound of the box, in the variable's unit.
     pub max: f64,
+    /// How the optimizer moves through [min, max]: evenly, or evenly in log.
     #[serde(default)]
     pub scale: Scale,
     /// Optional starting value (physical units, inside [min, max]).
@@ -191,7 +196,9 @@ pub const INTEGER_RULES: [(&str, &str); 3] = [
 #[serde(deny_unknown_fields)]
 #[non_exhaustive]
 pub struct Vehicle {
+    /// Total mass m of the vehicle.
     pub mass_kg: f64,
+    /// Number of identical wings sharing the weight.
     #[serde(default = "default_wings")]
     pub wings: u32,
     /// Factor on the weight share of one wing.
