@@ -1,4 +1,4 @@
-//! The root-stiffness study of issue 6 item 5, in our model: k_α × k_φ maps
+//! The root-stiffness study, in our model: k_α × k_φ maps
 //! of the hawkmoth benchmark, the best lift per power with a rigid and with
 //! a compliant thorax for both power conventions, their time histories,
 //! and what the model says about the thorax spring.

@@ -226,7 +226,7 @@ fn unaffordable_and_unresolvable_inputs_are_refused() {
             "124 MB",
         ],
     );
-    // The case: 1e9 Hz exited 0 with a steady state creating energy.
+    // A reported case: 1e9 Hz exited 0 with a steady state creating energy.
     assert_error(
         &["simulate", "--set", "drive.frequency_hz=1e9"],
         &[

@@ -176,7 +176,7 @@ fn a_diverging_step_is_retried_from_the_plain_start() {
     );
 }
 
-/// The corner of the shipped `[optimize]` box where the grid of issue 8
+/// The corner of the shipped `[optimize]` box where a dense grid
 /// failed (k_φ 3e-3..4.4e-3 at 60–80°, near the primary φ_w resonance):
 /// every point either has a periodic state, stable or not, or an error that
 /// names every solver tried and the verdict on what plain marching from

@@ -1,4 +1,4 @@
-//! Hostile and random input never panics (issue 7): random bytes and random
+//! Hostile and random input never panics: random bytes and random
 //! TOML documents given as a problem file, random `--set` overrides, and
 //! random valid designs inside the documented ranges either load/converge or
 //! return a typed error, and every error is one line.

@@ -7,7 +7,7 @@
 //!   The trust-region surrogate alone stalls in a local optimum of g08.
 //! - Hock–Schittkowski problems: the global method starts with the trust
 //!   region's local solve, so it reaches 1e-4 within twice the surrogate
-//!   method's evaluations (the issue's target), measured here for both.
+//!   method's evaluations (the target), measured here for both.
 //! - The wing (hawkmoth benchmark, small numerics 10 strips × 100 steps per
 //!   cycle, min lift 0.02 N, the shipped box): with net and with positive
 //!   power every seed tried ends within 1 % of the best PL any method
@@ -134,7 +134,7 @@ const NET_BEST_PL: f64 = 0.22658;
 const POSITIVE_BEST_PL: f64 = 0.21978;
 
 /// Every seed tried ends within 1 % of the best PL of its power convention
-/// in 100 evaluations (the target of issue 10).
+/// in 100 evaluations.
 fn seeds_reach(power: &str, best: f64) {
     for seed in SEEDS {
         let r = wing_run(power, seed, 100);

@@ -57,6 +57,57 @@ fn hybrid_solves_hs() {
     check_method(Method::Hybrid);
 }
 
+/// Evaluations to the first feasible point within 1e-4 of f* (the
+/// Hock–Schittkowski table of docs/optimizers.md, printed by `cargo run
+/// --release --example optimizer_benchmark`): nelder-mead, pso, surrogate,
+/// hybrid per problem.
+const HS_COUNTS: [(&str, [usize; 4]); 7] = [
+    ("HS18", [382, 2604, 21, 47]),
+    ("HS21", [3, 125, 4, 42]),
+    ("HS24", [93, 2674, 10, 47]),
+    ("HS29", [311, 4885, 22, 54]),
+    ("HS30", [113, 1304, 14, 59]),
+    ("HS35", [116, 2532, 15, 66]),
+    ("HS65", [202, 3683, 23, 60]),
+];
+
+/// The quoted counts hold with a margin: each method reaches 1e-4 within
+/// 1.5 × its quoted evaluations (a count that grows past that is a
+/// regression; one that shrinks is welcome and the table is re-printed).
+#[test]
+fn evaluation_counts_hold_the_quoted_table() {
+    let methods = [
+        Method::NelderMead,
+        Method::Pso,
+        Method::Surrogate,
+        Method::Hybrid,
+    ];
+    let problems = all();
+    for (name, counts) in HS_COUNTS {
+        let p = problems
+            .iter()
+            .find(|p| p.name == name)
+            .expect("problem in the suite");
+        for (method, quoted) in methods.into_iter().zip(counts) {
+            let r = optimize(p, &reference_settings(method, p), None).expect("valid settings");
+            let hit = r
+                .history
+                .iter()
+                .position(|h| {
+                    h.outcome.is_ok()
+                        && (p.g)(&h.x).iter().all(|&g| g >= 0.0)
+                        && p.solved(-(p.f)(&h.x), TOL)
+                })
+                .map(|i| i + 1);
+            let limit = quoted + quoted / 2;
+            assert!(
+                hit.is_some_and(|n| n <= limit),
+                "{method} on {name}: first hit {hit:?}, quoted {quoted}, limit {limit}"
+            );
+        }
+    }
+}
+
 #[test]
 fn reference_optima_are_consistent() {
     for p in all() {

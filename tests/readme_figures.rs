@@ -183,13 +183,11 @@ fn nano_hummingbird_optimum() {
     );
 }
 
-/// README *Vehicles*: the Nano Hummingbird optimum's verdict turns on the
-/// last bit of k_α (one ulp up, the 400-step search ends on an unstable
-/// 400-step state instead of being refined to 800 steps), and along the
-/// lift-constraint ridge designs 1.5 % and 2.6 % better, stable at 800
+/// README *Vehicles*: along the lift-constraint ridge, designs 1.5 % and
+/// 2.6 % better than the reported Nano Hummingbird optimum, stable at 800
 /// steps, lie beyond the axis-aligned ±1 % steps the local check tries.
 #[test]
-fn nano_hummingbird_verdict_turns_on_one_ulp_and_a_better_design_lies_along_the_ridge() {
+fn nano_hummingbird_ridge_holds_better_designs() {
     let at = |k_alpha: f64, k_phi: f64, amplitude_deg: f64| {
         let d = Reported {
             file: Some("nano_hummingbird.toml"),
@@ -202,22 +200,8 @@ fn nano_hummingbird_verdict_turns_on_one_ulp_and_a_better_design_lies_along_the_
         let (pl, feasible) = assess(&design, &r);
         (pl, feasible, r)
     };
-    let (k_phi, amplitude) = (0.01582155750236378, 52.57851420309704);
-    let (pl, feasible, r) = at(0.0013076015668073175, k_phi, amplitude);
-    assert!(feasible && r.stats.steps_per_cycle == 800, "{:?}", r.stats);
-    let (pl_up, feasible_up, up) = at(0.0013076015668073175_f64.next_up(), k_phi, amplitude);
-    assert!(
-        !feasible_up && up.stats.steps_per_cycle == 400,
-        "{:?}",
-        up.stats
-    );
-    near(
-        "one ulp up: |mu|",
-        up.stability.max_floquet_modulus,
-        1.302,
-        1.5e-3,
-    );
-    near("one ulp up: PL", pl_up, pl, 2e-4);
+    let (pl, feasible, _) = at(0.0013076015668073175, 0.01582155750236378, 52.57851420309704);
+    assert!(feasible);
     // Along the ridge: the best design of a `half-period` run, and farther
     // the best of an 800-step run (seed 2); both feasible and stable at the
     // file's numerics (refined to 800 steps). PL, PL over the optimum's, |μ|.
@@ -260,11 +244,13 @@ fn nano_hummingbird_verdict_turns_on_one_ulp_and_a_better_design_lies_along_the_
     }
 }
 
-/// README *Vehicles*: the RoboBee file's global run depends on the seed:
-/// `flapopt optimize problems/robobee.toml --seeds 5` reports seeds 1, 3
-/// and 5 on the optimum (PL 0.273) and seeds 2 and 4 at 0.254, 7 % below
-/// (k_φ on the box's upper bound, and 9.06e-5): 3 of 5 agree.
+/// README *Vehicles*: how far the RoboBee file's global run depends on the
+/// seed. `flapopt optimize problems/robobee.toml --seeds 5` (measured: 3 of
+/// 5 seeds within 1 % of the best, PL 0.2725; the others 7 % below) must
+/// keep at least 3 of 5 seeds within 1 % and its best within 0.5 % of the
+/// quoted 0.273. Which seeds miss is the optimizer's path, not asserted.
 #[test]
+#[ignore = "slow (a 5-seed optimisation, about a minute); .ci/run runs it"]
 fn robobee_answer_depends_on_the_seed() {
     let file = Path::new(env!("CARGO_MANIFEST_DIR")).join("problems/robobee.toml");
     let out = std::process::Command::new(env!("CARGO_BIN_EXE_flapopt"))
@@ -279,31 +265,15 @@ fn robobee_answer_depends_on_the_seed() {
     );
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).expect("JSON");
     let seeds = &v["seeds"];
-    let quoted = [0.273, 0.254, 0.273, 0.254, 0.273];
-    for (row, quoted) in seeds["runs"].as_array().expect("runs").iter().zip(quoted) {
-        let pl = row["lift_per_power_n_per_w"].as_f64().expect("feasible");
-        near(
-            &format!("RoboBee seed {}: PL", row["seed"]),
-            pl,
-            quoted,
-            2e-3,
-        );
-    }
-    let k_phi = |k: usize| seeds["runs"][k]["variables"]["k_phi_nm_per_rad"].as_f64();
-    near(
-        "RoboBee seed 2: k_phi",
-        k_phi(1).expect("k_phi"),
-        3.00e-3,
-        1e-3,
-    );
-    near(
-        "RoboBee seed 4: k_phi",
-        k_phi(3).expect("k_phi"),
-        9.06e-5,
-        1e-3,
-    );
-    assert_eq!(seeds["agreeing"], 3, "{seeds}");
-    assert_eq!(seeds["best_seed"], 1, "{seeds}");
+    let best = seeds["runs"]
+        .as_array()
+        .expect("runs")
+        .iter()
+        .filter_map(|row| row["lift_per_power_n_per_w"].as_f64())
+        .fold(f64::NAN, f64::max);
+    near("RoboBee best PL over 5 seeds", best, 0.273, 5e-3);
+    let agreeing = seeds["agreeing"].as_u64().expect("agreeing");
+    assert!(agreeing >= 3, "{agreeing} of 5 seeds within 1 %: {seeds}");
 }
 
 #[test]

@@ -368,7 +368,7 @@ fn linear_multipliers_match_the_trapezoidal_and_continuous_values() {
 }
 
 /// The rigid benchmark's orbit is stable and its neutral in-plane pair is
-/// found: finite differences of the same model (issue 8) give |μ| = 0.999995
+/// found: finite differences of the same model give |μ| = 0.999995
 /// with an eigenvector 84 % u for the pair and 0.63 for the next.
 #[test]
 fn rigid_benchmark_is_stable_with_a_neutral_in_plane_pair() {
@@ -387,7 +387,7 @@ fn rigid_benchmark_is_stable_with_a_neutral_in_plane_pair() {
 
 /// A warm start from a neighbour's periodic state (k_α 2 % away) reaches
 /// the same orbit as a cold start, in fewer cycles.
-/// Issue 8's iteration target: the default (cold) search of the benchmark
+/// The iteration target: the default (cold) search of the benchmark
 /// takes at most 2 Newton iterations per Newmark step on average, and it
 /// builds two monodromies (one to steer, one on the orbit for its
 /// stability, whose second half reflects its first; README *Speed*): 6 780
