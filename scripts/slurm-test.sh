@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# A real test of the README's Slurm job array, on a one-node cluster that
+# A real test of the Slurm job array of docs/commands.md, on a one-node cluster that
 # lives for the length of this script:
 #   1. install Debian's slurm-wlm and munge (skips, exit 0, only if they
 #      cannot be installed);
@@ -142,7 +142,7 @@ done
 [ "$state" = idle ] || { say "node not idle (state '$state')"; exit 1; }
 say "one-node cluster up on $HOST (ports $PORT, $((PORT + 1)))"
 
-# 3. The job array (as in the README) and the dependent merge.
+# 3. The job array (as in docs/commands.md) and the dependent merge.
 SWEEP_ARGS=(--x k_alpha_nm_per_rad=3e-4..1e-3:3:log --y amplitude_deg=50..60:2
     --set numerics.strips=10 --set numerics.steps_per_cycle=100)
 OUT=$WORK/jobs
