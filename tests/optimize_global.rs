@@ -164,7 +164,7 @@ fn wing_answer_does_not_depend_on_the_seed_with_positive_power() {
 }
 
 /// Over positive-power seeds 1–20 at most 2 miss the best PL by more than
-/// 1 % (README *Optimizers*: seeds 14 and 15 end in the stiff basin at
+/// 1 % (docs/benchmarks.md: seeds 14 and 15 end in the stiff basin at
 /// 0.2041; which seeds miss moves with any change to the solver's path).
 #[test]
 fn eighteen_of_twenty_positive_power_seeds_reach_the_best() {

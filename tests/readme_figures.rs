@@ -1,6 +1,6 @@
-//! The optimum designs README *Optimizers* and *Vehicles* report, re-simulated
+//! The optimum designs docs/benchmarks.md and docs/vehicles.md report, re-simulated
 //! at the design `summary.json` gave (5 significant digits): every figure the
-//! README quotes for them within its last shown digit, and each design a
+//! docs quote for them within its last shown digit, and each design a
 //! local optimum of its problem file: no ±1 % step of one variable that stays
 //! in the box and keeps every constraint raises PL by more than 0.01 %.
 //!
@@ -93,7 +93,7 @@ fn assert_local_optimum(design: &WingDesign, params: &Params, base: &SimResult) 
 
 #[test]
 fn default_optimum() {
-    // README *Optimizers*: PL 0.22551 at k_α 3.77e-4, k_φ 5.83e-3, 43.7°,
+    // docs/benchmarks.md: PL 0.22551 at k_α 3.77e-4, k_φ 5.83e-3, 43.7°,
     // L̄ = 0.0200 N, largest Floquet multiplier 0.791, lift constraint active.
     let (_, design, params) = load(&DEFAULT_OPTIMUM);
     let r = simulate(&params).expect("simulates");
@@ -104,7 +104,7 @@ fn default_optimum() {
     assert_local_optimum(&design, &params, &r);
 }
 
-/// The README vehicle table's figures of one vehicle.
+/// The vehicle table (docs/vehicles.md)'s figures of one vehicle.
 struct VehicleRow {
     total_lift_n: f64,
     lift_to_weight: f64,
@@ -183,7 +183,7 @@ fn nano_hummingbird_optimum() {
     );
 }
 
-/// README *Vehicles*: along the lift-constraint ridge, designs 1.5 % and
+/// docs/vehicles.md: along the lift-constraint ridge, designs 1.5 % and
 /// 2.6 % better than the reported Nano Hummingbird optimum, stable at 800
 /// steps, lie beyond the axis-aligned ±1 % steps the local check tries.
 #[test]
@@ -244,7 +244,7 @@ fn nano_hummingbird_ridge_holds_better_designs() {
     }
 }
 
-/// README *Vehicles*: how far the RoboBee file's global run depends on the
+/// docs/vehicles.md: how far the RoboBee file's global run depends on the
 /// seed. `flapopt optimize problems/robobee.toml --seeds 5` (measured: 3 of
 /// 5 seeds within 1 % of the best, PL 0.2725; the others 7 % below) must
 /// keep at least 3 of 5 seeds within 1 % and its best within 0.5 % of the
@@ -328,7 +328,7 @@ fn the_largest_multiplier_depends_on_the_step() {
 
 #[test]
 fn robobee_optimum_is_pitch_driven_and_beats_the_surrogate_design() {
-    // README *Vehicles*: the wing swings ±15.7° while pitching ±56°; of the
+    // docs/vehicles.md: the wing swings ±15.7° while pitching ±56°; of the
     // mean lift 33 % is translational, 25 % coupling, 42 % added mass; the
     // surrogate's earlier design (41.3°) is 27 % below in PL.
     let (_, design, params) = load(&ROBOBEE_OPTIMUM);

@@ -97,7 +97,7 @@ fn shooting_matches_plain_marching_and_anderson() {
             ThoraxModel::Rigid => mean(&s.power_aero_w),
             ThoraxModel::Compliant => mean(&s.power_w),
         };
-        // 10× the measured ΔL̄, ΔP̄ (README, Verification).
+        // 10× the measured ΔL̄, ΔP̄ (docs/verification.md).
         let (marched_bound, anderson_bound) = match thorax {
             ThoraxModel::Rigid => ((2.3e-5, 2.2e-5), (1.2e-9, 6.5e-8)),
             ThoraxModel::Compliant => ((8.8e-5, 5.4e-6), (9.2e-8, 7.9e-7)),
@@ -390,7 +390,7 @@ fn rigid_benchmark_is_stable_with_a_neutral_in_plane_pair() {
 /// The iteration target: the default (cold) search of the benchmark
 /// takes at most 2 Newton iterations per Newmark step on average, and it
 /// builds two monodromies (one to steer, one on the orbit for its
-/// stability, whose second half reflects its first; README *Speed*): 6 780
+/// stability, whose second half reflects its first; docs/speed.md): 6 780
 /// iterations over 3 600 steps and 737 Jacobians when measured (938 with
 /// both monodromies built step by step).
 #[test]

@@ -1,4 +1,4 @@
-//! The evidence behind the input limits of `Params::validate` (README,
+//! The evidence behind the input limits of `Params::validate` (docs/commands.md,
 //! *Failure, resume and reproducibility*): the stored-cycle size behind the
 //! steps-per-cycle cap, and why there is no bound on ω_max Δt of the
 //! stiffest structural mode.

@@ -13,7 +13,7 @@
 //! The operations here and the hot-path functions above are
 //! `#[inline(always)]`, so a pass compiles to one body: the same
 //! arithmetic, and the inlining took the tangent from 68.5 µs (the
-//! compiler's own inlining choices) to 46.7 µs (README *Speed*).
+//! compiler's own inlining choices) to 46.7 µs (docs/speed.md).
 //!
 //! Non-smooth points: |x| and √x at 0 are given the derivative 0 (the
 //! one-sided derivatives of the translational load −k V √(U² + V²) both
