@@ -175,6 +175,7 @@ fn a_point_short_of_a_local_optimum_is_flagged() {
 }
 
 #[test]
+#[ignore = "slow (a multi-seed run and its single-seed twins); .ci/run runs it"]
 fn several_seeds_report_the_best_of_the_single_seed_runs() {
     // Reference: the same optimisation run seed by seed (each run is
     // deterministic per seed, so every figure must match to the bit).

@@ -189,6 +189,7 @@ fn nelder_mead_on_the_wing() {
 /// PSO's swarm of 15 gets 4 iterations from 60 evaluations: measured 1.55 %
 /// short of the grid's best (PL 0.20148 vs 0.20466), so 2 % here.
 #[test]
+#[ignore = "slow (a PSO run on the wing); .ci/run runs it"]
 fn pso_on_the_wing() {
     check(Method::Pso, 0.02);
 }
