@@ -179,7 +179,7 @@ fn main() -> anyhow::Result<()> {
     let mut out = String::new();
     let _ = writeln!(
         out,
-        "Hawkmoth benchmark, min_lift_n = 0.02 N, {} power, variables k_α, k_φ, amplitude; numerics: {} strips, {} steps per cycle{}. Best PL found by any run below: **{best:.5} N/W**; target {target:.5} N/W (within 1 %). Machine: 2 cores, shared (load average {load_before} at the start); today's simulator.\n",
+        "Hawkmoth benchmark, min_lift_n = 0.02 N, {} power, variables k_α, k_φ, amplitude; numerics: {} strips, {} steps per cycle{}. Best PL found by any run below: **{best:.5} N/W**; target {target:.5} N/W (within 1 %). Machine: 2 cores, shared (load average {load_before} at the start).\n",
         o.power,
         numerics.strips,
         numerics.steps_per_cycle,
