@@ -200,7 +200,11 @@ fn nano_hummingbird_ridge_holds_better_designs() {
         let (pl, feasible) = assess(&design, &r);
         (pl, feasible, r)
     };
-    let (pl, feasible, _) = at(0.0013076015668073175, 0.01582155750236378, 52.57851420309704);
+    let (pl, feasible, _) = at(
+        0.0013076015668073175,
+        0.01582155750236378,
+        52.57851420309704,
+    );
     assert!(feasible);
     // Along the ridge: the best design of a `half-period` run, and farther
     // the best of an 800-step run (seed 2); both feasible and stable at the
