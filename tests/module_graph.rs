@@ -95,8 +95,8 @@ fn code_only(text: &str) -> String {
             out.push_str("' '");
             i += 3;
         } else if c == '\'' && next == Some('\\') {
-            // An escaped character literal such as '\n' or '\u{b0}'.
-            i += 2;
+            // An escaped character literal such as '\n', '\'' or '\u{b0}'.
+            i += 3;
             while i < chars.len() && chars[i] != '\'' {
                 i += 1;
             }
@@ -367,7 +367,7 @@ fn the_scanner_reads_use_trees_and_skips_tests_comments_and_strings() {
         "use crate::{a::b, c::{d, e::*}};\n\
          use super::f::G; // crate::commented\n\
          /// `crate::doc`\n\
-         fn h() { let _ = \"crate::quoted\"; crate::i::j(); let _ = '{'; }\n\
+         fn h() { let _ = \"crate::quoted\"; crate::i::j(); let _ = ('{', '\\'', '\\u{7b}'); }\n\
          #[cfg(test)]\nmod tests { use crate::tested; fn k() { if true { } } }\n\
          #[cfg(test)]\nmod fixtures;\n\
          use self::l::M;\n",
