@@ -47,6 +47,11 @@ pub struct Wing {
     /// Distance r_0 of the wing root from the flapping axis.
     #[serde(default)]
     pub root_offset_m: f64,
+    /// Structural damping ratio ζ_s of the lowest elastic mode (Rayleigh
+    /// stiffness-proportional, docs/model.md §5.1; 0, the default, is the
+    /// paper's lossless plate).
+    #[serde(default)]
+    pub structural_damping_ratio: f64,
 }
 
 /// The wing-root pitch spring (docs/model.md §3).
@@ -289,9 +294,13 @@ pub const MIN_STEPS_PER_CYCLE: usize = 20;
 /// stays near 150 MB.
 pub const MAX_STEPS_PER_CYCLE: usize = 100_000;
 /// Bytes stored per step of the final cycle: the state (t, w, ẇ, ẅ: 22
-/// numbers) plus the 17 recorded histories, 8 bytes each (measured by
+/// numbers) plus the 18 recorded histories, 8 bytes each (measured by
 /// `size_of` in `tests/validation.rs`).
-pub const STORED_BYTES_PER_STEP: usize = 8 * (22 + 17);
+pub const STORED_BYTES_PER_STEP: usize = 8 * (22 + 18);
+/// Largest structural damping ratio ζ_s (docs/model.md §5.1): critical
+/// damping of the lowest elastic mode; measured material damping of wings
+/// and polymer films is a few per cent.
+pub const MAX_DAMPING_RATIO: f64 = 1.0;
 /// Speed of sound in air at 20 °C (m/s).
 pub const SPEED_OF_SOUND_M_S: f64 = 343.0;
 /// Highest tip Mach number: the quasi-steady aerodynamics of docs/model.md §4 is
@@ -349,6 +358,16 @@ impl Params {
             ));
         }
         non_negative("wing.root_offset_m", w.root_offset_m)?;
+        if !(0.0..=MAX_DAMPING_RATIO).contains(&w.structural_damping_ratio) {
+            return Err(ParamError::new(
+                "wing.structural_damping_ratio",
+                shown(w.structural_damping_ratio),
+                &format!(
+                    "must lie in [0, {MAX_DAMPING_RATIO}] (the damping ratio of the lowest elastic \
+                     mode; 1 is critical damping)"
+                ),
+            ));
+        }
         non_negative("hinge.k_alpha_nm_per_rad", self.hinge.k_alpha_nm_per_rad)?;
         let t = &self.thorax;
         non_negative("thorax.k_phi_nm_per_rad", t.k_phi_nm_per_rad)?;

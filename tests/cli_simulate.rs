@@ -89,8 +89,12 @@ fn text_summary_and_out_dir() {
     let mut lines = csv.lines();
     let header = lines.next().unwrap();
     assert!(header.starts_with("t_s,phi_rad,phi_w_rad,alpha_rad"));
-    assert_eq!(header.split(',').count(), 17, "with driver_torque_nm");
+    assert_eq!(
+        header.split(',').count(),
+        18,
+        "with power_structural_w and driver_torque_nm"
+    );
     let rows: Vec<&str> = lines.collect();
     assert_eq!(rows.len(), 400, "one row per step of the final cycle");
-    assert!(rows.iter().all(|r| r.split(',').count() == 17));
+    assert!(rows.iter().all(|r| r.split(',').count() == 18));
 }

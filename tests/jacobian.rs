@@ -34,9 +34,18 @@ impl Lcg {
     }
 }
 
+/// Without and with structural damping (docs/model.md §5.1, ζ_s = 5 %: its
+/// C ẇ enters ∂f/∂ẇ).
 #[test]
 fn tangent_matches_central_differences_of_the_residual() {
-    let m = Model::new(&hawkmoth()).unwrap();
+    for zeta in [0.0, 0.05] {
+        let mut p = hawkmoth();
+        p.wing.structural_damping_ratio = zeta;
+        tangent_matches_differences(&Model::new(&p).unwrap());
+    }
+}
+
+fn tangent_matches_differences(m: &Model) {
     let d = m.driver(0.013);
     let mut g = Lcg(7);
     for _ in 0..5 {

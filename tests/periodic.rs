@@ -192,3 +192,49 @@ fn periodic_solver_does_not_move_the_means() {
         solved.mean_power_w
     );
 }
+
+/// With structural damping (docs/model.md §5.1) the driver supplies both
+/// dissipations, P̄ = D̄_aero + D̄_s, to the trapezoidal rule's O(Δt²):
+/// measured 1.31e-5 at ζ_s = 2 % and 1.36e-5 at 5 % (D̄_s/D̄ = 7.4e-4 and
+/// 1.7e-3, so leaving D̄_s out would fail), asserted within 10×; D̄_s grows
+/// with ζ_s; and without air P̄ = D̄_s alone, measured 1.44e-4, asserted
+/// within 10×.
+#[test]
+fn mean_driver_power_equals_both_dissipations_with_structural_damping() {
+    let mut last = 0.0;
+    for zeta in [0.02, 0.05] {
+        let mut p = hawkmoth();
+        p.wing.structural_damping_ratio = zeta;
+        let r = run(&p);
+        let (a, s) = (r.mean_aero_dissipation_w, r.mean_structural_dissipation_w);
+        let e = rel(r.mean_power_w, a + s);
+        eprintln!(
+            "ζ_s {zeta}: P̄ {:.6e}, D̄_aero {a:.6e}, D̄_s {s:.3e}, balance {e:.2e}",
+            r.mean_power_w
+        );
+        assert!(
+            e < 1.4e-4,
+            "ζ_s {zeta}: P̄ {} vs {a} + {s} ({e:.1e})",
+            r.mean_power_w
+        );
+        assert!(s > last, "ζ_s {zeta}: D̄_s {s} not above {last}");
+        last = s;
+    }
+    // Without air the structural damping is all the driver feeds.
+    let mut p = hawkmoth();
+    p.wing.structural_damping_ratio = 0.02;
+    p.air.density_kg_m3 = 0.0;
+    let r = run(&p);
+    let e = rel(r.mean_power_w, r.mean_structural_dissipation_w);
+    eprintln!(
+        "no air: P̄ {:.6e}, D̄_s {:.6e}, balance {e:.2e}",
+        r.mean_power_w, r.mean_structural_dissipation_w
+    );
+    assert_eq!(r.mean_aero_dissipation_w, 0.0);
+    assert!(
+        e < 1.4e-3,
+        "no air: P̄ {} vs D̄_s {} ({e:.1e})",
+        r.mean_power_w,
+        r.mean_structural_dissipation_w
+    );
+}

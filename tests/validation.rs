@@ -15,12 +15,12 @@ use flapopt::test_models::hawkmoth;
 #[test]
 fn stored_bytes_per_step_is_a_state_and_a_sample() {
     let histories = timeseries_columns(&TimeSeries::default()).len();
-    assert_eq!(histories, 17);
+    assert_eq!(histories, 18);
     assert_eq!(
         STORED_BYTES_PER_STEP,
         std::mem::size_of::<State>() + 8 * histories
     );
-    assert_eq!(STORED_BYTES_PER_STEP, 312);
+    assert_eq!(STORED_BYTES_PER_STEP, 320);
 }
 
 /// ω_max Δt of the stiffest bending/twist mode at `steps` per cycle.

@@ -55,11 +55,13 @@ pub struct TimeSeries {
     pub lift_coupling_n: Vec<f64>,
     pub lift_added_mass_n: Vec<f64>,
     /// Driver power P = Q_φ φ̇ and its energy-flow parts (W):
-    /// P = d(kinetic)/dt + d(elastic)/dt + aerodynamic dissipation.
+    /// P = d(kinetic)/dt + d(elastic)/dt + aerodynamic dissipation +
+    /// structural dissipation (docs/model.md §5.1).
     pub power_w: Vec<f64>,
     pub power_inertial_w: Vec<f64>,
     pub power_aero_w: Vec<f64>,
     pub power_elastic_w: Vec<f64>,
+    pub power_structural_w: Vec<f64>,
     /// Driver torque Q_φ (N·m), with P = Q_φ φ̇.
     pub driver_torque_nm: Vec<f64>,
 }
@@ -84,6 +86,7 @@ impl TimeSeries {
             power_inertial_w: v(),
             power_aero_w: v(),
             power_elastic_w: v(),
+            power_structural_w: v(),
             driver_torque_nm: v(),
         }
     }
@@ -111,6 +114,7 @@ impl TimeSeries {
         self.power_inertial_w.push(p.inertial);
         self.power_aero_w.push(p.aero);
         self.power_elastic_w.push(p.elastic);
+        self.power_structural_w.push(p.structural);
         self.driver_torque_nm.push(model.driver_torque(&d, w, &f));
     }
 }

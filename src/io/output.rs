@@ -165,6 +165,11 @@ pub fn simulate_text(origin: &str, r: &SimResult) -> String {
     );
     let _ = writeln!(
         t,
+        "  structural dissipation    {}",
+        qty(r.mean_structural_dissipation_w, "W")
+    );
+    let _ = writeln!(
+        t,
         "  lift per power PL = L̄/P̄   {}",
         qty(r.lift_per_power_n_per_w, "N/W")
     );
@@ -235,6 +240,7 @@ pub(crate) mod tests {
             mean_power_w: 0.05,
             mean_positive_power_w: 0.07,
             mean_aero_dissipation_w: 0.04,
+            mean_structural_dissipation_w: 0.0,
             lift_per_power_n_per_w: 0.42,
             converged: true,
             status: Status {
@@ -288,6 +294,7 @@ pub(crate) mod tests {
                 power_inertial_w: col(1.0),
                 power_aero_w: col(1.0),
                 power_elastic_w: col(1.0),
+                power_structural_w: col(0.0),
                 driver_torque_nm: col(1.0),
             },
         }
@@ -310,6 +317,7 @@ pub(crate) mod tests {
             "mean_power_w",
             "mean_positive_power_w",
             "mean_aero_dissipation_w",
+            "mean_structural_dissipation_w",
             "lift_per_power_n_per_w",
             "converged",
             "status",
@@ -343,7 +351,8 @@ pub(crate) mod tests {
             lines.next().unwrap(),
             "t_s,phi_rad,phi_w_rad,alpha_rad,tip_twist_rad,tip_bending_rad,u_m,lift_n,\
              lift_translational_n,lift_rotational_n,lift_coupling_n,lift_added_mass_n,\
-             power_w,power_inertial_w,power_aero_w,power_elastic_w,driver_torque_nm"
+             power_w,power_inertial_w,power_aero_w,power_elastic_w,power_structural_w,\
+             driver_torque_nm"
         );
         assert_eq!(lines.count(), 4);
         std::fs::remove_dir_all(&dir).unwrap();

@@ -40,6 +40,10 @@ pub struct Model {
     pub strips: Vec<Station>,
     /// Gauss stations for the plate integrals.
     pub gauss: Vec<Station>,
+    /// The structural damping matrix C = β K_e (docs/model.md §5.1): K_e the
+    /// plate's stiffness at rest on the elastic coordinates, β = 2ζ_s/ω_1;
+    /// zero rows and columns for φ_w and α, all zero when ζ_s = 0.
+    pub damping: DofMat,
 }
 
 /// Driver angle and its rates at one instant.
@@ -60,6 +64,8 @@ pub struct Forces {
     pub elastic: DofVec,
     /// Q_aero.
     pub aero: DofVec,
+    /// The structural damping force C ẇ = −Q_d (docs/model.md §5.1).
+    pub damping: DofVec,
     /// Lift parts: translational, rotational, coupling, added mass (N).
     pub lift: [f64; 4],
 }
@@ -75,7 +81,8 @@ pub struct Tangent {
     pub f_wdd: DofMat,
 }
 
-/// Power flows at one instant (W): driver = inertial + elastic + aero.
+/// Power flows at one instant (W): driver = inertial + elastic + aero +
+/// structural.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Power {
     pub driver: f64,
@@ -85,6 +92,8 @@ pub struct Power {
     pub elastic: f64,
     /// Power delivered to the air, −Q_aero·ẇ.
     pub aero: f64,
+    /// Structural dissipation D_s = ẇᵀ C ẇ ≥ 0 (docs/model.md §5.1).
+    pub structural: f64,
 }
 
 impl Model {
@@ -92,7 +101,7 @@ impl Model {
     pub fn new(p: &Params) -> Result<Model, ParamError> {
         p.validate()?;
         let w = &p.wing;
-        Ok(Model {
+        let model = Model {
             geom: Geom {
                 span: w.span_m,
                 root_offset: w.root_offset_m,
@@ -118,6 +127,41 @@ impl Model {
             driver_inertia: p.thorax.driver_mass_kg * p.thorax.lever_m.powi(2),
             strips: strips(w.span_m, p.numerics.strips),
             gauss: gauss(w.span_m, p.numerics.quadrature_points),
+            damping: DofMat::zeros(),
+        };
+        model.with_structural_damping(w.structural_damping_ratio)
+    }
+
+    /// The model with Rayleigh stiffness-proportional damping of ratio
+    /// `zeta` on its lowest elastic mode (docs/model.md §5.1): C = β K_e,
+    /// β = 2ζ/ω_1, ω_1 the lowest in-vacuo frequency of the elastic
+    /// coordinates at rest ([`super::modes::elastic_modes`]).
+    pub fn with_structural_damping(mut self, zeta: f64) -> Result<Model, ParamError> {
+        self.damping = DofMat::zeros();
+        if zeta == 0.0 {
+            return Ok(self);
+        }
+        let omega_1 = super::modes::elastic_modes(&self)
+            .and_then(|m| m.first().map(|m| m.omega))
+            .filter(|w| w.is_finite() && *w > 0.0)
+            .ok_or_else(|| {
+                ParamError::new(
+                    "wing.structural_damping_ratio",
+                    zeta,
+                    "needs a plate with a finite, positive lowest elastic frequency",
+                )
+            })?;
+        self.damping = self.plate.hessian(&self.gauss, &DofVec::zeros()) * (2.0 * zeta / omega_1);
+        Ok(self)
+    }
+
+    /// The structural damping force C ẇ (docs/model.md §5.1), written once
+    /// for any scalar [`Real`]: f64 in the residual, [`Jet`] in its
+    /// derivatives ([`Model::step_matrix`], [`Model::tangent_reference`]).
+    #[inline(always)]
+    fn damping_force<S: Real>(&self, wd: &[S; NDOF]) -> [S; NDOF] {
+        std::array::from_fn(|i| {
+            (0..NDOF).fold(S::from(0.0), |acc, j| acc + wd[j] * self.damping[(i, j)])
         })
     }
 
@@ -177,7 +221,7 @@ impl Model {
     /// [`Model::dynamics`] in f64 plus the elastic force.
     pub fn forces(&self, d: &Driver, w: &DofVec, wd: &DofVec, wdd: &DofVec) -> Forces {
         let (inertial, aero, lift) = self.dynamics(&arr(w), &arr(wd), &arr(wdd));
-        self.assemble(d, w, DofVec::from(inertial), DofVec::from(aero), lift)
+        self.assemble(d, (w, wd), DofVec::from(inertial), DofVec::from(aero), lift)
     }
 
     /// The inertial force ∬ρh Jᵀr̈ dA, Q_aero and the lift parts at
@@ -386,7 +430,8 @@ impl Model {
         let part = |k: usize| DofMat::from_fn(|i, j| inertial[i].d[k * NDOF + j]);
         Tangent {
             f_w: part(0) - q_w + self.stiffness(w),
-            f_wd: part(1) - q_wd,
+            // ∂(C ẇ)/∂ẇ = C ([`Model::damping_force`]).
+            f_wd: part(1) - q_wd + self.damping,
             f_wdd: self.acceleration_jacobian(w, wd),
         }
     }
@@ -409,22 +454,26 @@ impl Model {
                 Jet { v: v[i], d }
             })
         };
-        let (inertial, aero, _) =
-            self.dynamics::<J>(&along(w, c_q), &along(wd, c_v), &along(wdd, 1.0));
-        DofMat::from_fn(|i, j| inertial[i].d[j] - aero[i].d[j]) + self.stiffness(w) * c_q
+        let wdj = along(wd, c_v);
+        let (inertial, aero, _) = self.dynamics::<J>(&along(w, c_q), &wdj, &along(wdd, 1.0));
+        let damping = self.damping_force(&wdj);
+        DofMat::from_fn(|i, j| inertial[i].d[j] + damping[i].d[j] - aero[i].d[j])
+            + self.stiffness(w) * c_q
     }
 
     /// [`Model::tangent`] with every part from one dual-number pass ([`Jet`]
     /// with 21 directions through [`Model::dynamics`]): the reference the
     /// faster form is tested against.
     pub fn tangent_reference(&self, w: &DofVec, wd: &DofVec, wdd: &DofVec) -> Tangent {
-        let (inertial, aero, _) = self.dynamics::<Jet<{ 3 * NDOF }>>(
-            &seed(w, 0),
-            &seed(wd, 1),
-            &seed(wdd, 2),
-        );
+        let wds = seed(wd, 1);
+        let (inertial, aero, _) =
+            self.dynamics::<Jet<{ 3 * NDOF }>>(&seed(w, 0), &wds, &seed(wdd, 2));
+        let damping = self.damping_force(&wds);
         let part = |k: usize| {
-            DofMat::from_fn(|i, j| inertial[i].d[k * NDOF + j] - aero[i].d[k * NDOF + j])
+            DofMat::from_fn(|i, j| {
+                let d = k * NDOF + j;
+                inertial[i].d[d] + damping[i].d[d] - aero[i].d[d]
+            })
         };
         Tangent {
             f_w: part(0) + self.stiffness(w),
@@ -433,21 +482,23 @@ impl Model {
         }
     }
 
-    /// f = inertia + ∂V/∂w − Q_aero, with the parts kept.
+    /// f = inertia + ∂V/∂w + C ẇ − Q_aero, with the parts kept.
     fn assemble(
         &self,
         d: &Driver,
-        w: &DofVec,
+        (w, wd): (&DofVec, &DofVec),
         inertial: DofVec,
         aero: DofVec,
         lift: [f64; 4],
     ) -> Forces {
         let elastic = self.elastic_force(d, w);
+        let damping = DofVec::from(self.damping_force(&arr(wd)));
         Forces {
-            residual: inertial + elastic - aero,
+            residual: inertial + elastic + damping - aero,
             inertial,
             elastic,
             aero,
+            damping,
             lift,
         }
     }
@@ -475,7 +526,7 @@ impl Model {
                 }
             }
         }
-        self.assemble(d, w, inertial, aero, lift)
+        self.assemble(d, (w, wd), inertial, aero, lift)
     }
 
     /// Plate mass matrix M(w) = ∬ ρh JᵀJ dA.
@@ -519,7 +570,7 @@ impl Model {
         spring_or_wing + self.driver_inertia * d.phidd
     }
 
-    /// Power flows: P = Q_φ φ̇ = dT/dt + dV/dt + (−Q_aero·ẇ).
+    /// Power flows: P = Q_φ φ̇ = dT/dt + dV/dt + (−Q_aero·ẇ) + ẇᵀCẇ.
     pub fn power(&self, d: &Driver, w: &DofVec, wd: &DofVec, f: &Forces) -> Power {
         let spring_driver_side = if self.is_rigid() {
             0.0
@@ -531,6 +582,7 @@ impl Model {
             inertial: wd.dot(&f.inertial) + self.driver_inertia * d.phidd * d.phid,
             elastic: wd.dot(&f.elastic) + spring_driver_side,
             aero: -wd.dot(&f.aero),
+            structural: wd.dot(&f.damping),
         }
     }
 

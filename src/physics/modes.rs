@@ -27,9 +27,19 @@ pub const DOF_NAMES: [&str; NDOF] = ["phi_w", "alpha", "eta1", "eta2", "u", "zet
 /// The modes of `model` at rest, slowest first; `None` when M is not
 /// positive definite or an eigenvalue is not finite.
 pub fn modes_at_rest(model: &Model) -> Option<Vec<Mode>> {
-    let zero = DofVec::zeros();
     let first = usize::from(model.is_rigid());
-    let keep: Vec<usize> = (first..NDOF).collect();
+    modes_of(model, &(first..NDOF).collect::<Vec<_>>())
+}
+
+/// The in-vacuo modes of the plate's elastic coordinates (η1, η2, u, ζ1,
+/// ζ2) at rest with α and φ_w held (docs/model.md §5.1), slowest first.
+pub fn elastic_modes(model: &Model) -> Option<Vec<Mode>> {
+    modes_of(model, &(dof::ETA1..NDOF).collect::<Vec<_>>())
+}
+
+/// The modes K v = ω² M v of the coordinates `keep` (the others held).
+fn modes_of(model: &Model, keep: &[usize]) -> Option<Vec<Mode>> {
+    let zero = DofVec::zeros();
     let n = keep.len();
     let (k_full, m_full) = (model.stiffness(&zero), model.mass_matrix(&zero));
     let k = DMatrix::from_fn(n, n, |i, j| k_full[(keep[i], keep[j])]);

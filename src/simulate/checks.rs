@@ -115,6 +115,7 @@ fn non_finite(r: &SimResult) -> Option<Violation> {
         ("mean_power_w", r.mean_power_w),
         ("mean_positive_power_w", r.mean_positive_power_w),
         ("mean_aero_dissipation_w", r.mean_aero_dissipation_w),
+        ("mean_structural_dissipation_w", r.mean_structural_dissipation_w),
         ("amplitude_deg.phi_w", a.phi_w),
         ("amplitude_deg.alpha", a.alpha),
         ("amplitude_deg.tip_twist", a.tip_twist),
@@ -135,10 +136,14 @@ fn non_finite(r: &SimResult) -> Option<Violation> {
 }
 
 /// Over a periodic cycle the kinetic and elastic energies return to their
-/// start, so P̄ = D̄ (docs/model.md §5). Relative to D̄ with air; without air
-/// D̄ = 0 and P̄ is compared with P̄₊.
+/// start, so P̄ = D̄ = D̄_aero + D̄_s (docs/model.md §5, §5.1). Relative to D̄
+/// with air; without air D̄ = D̄_s (0 without structural damping) and P̄ −
+/// D̄ is compared with P̄₊.
 fn energy_balance(r: &SimResult, air: bool) -> Option<Violation> {
-    let (p, d) = (r.mean_power_w, r.mean_aero_dissipation_w);
+    let (p, d) = (
+        r.mean_power_w,
+        r.mean_aero_dissipation_w + r.mean_structural_dissipation_w,
+    );
     let (scale, against) = if air {
         (d, "D̄")
     } else {
@@ -154,7 +159,7 @@ fn energy_balance(r: &SimResult, air: bool) -> Option<Violation> {
         value: rel,
         limit: tol,
         detail: format!(
-            "|P̄ - D̄| / {against} = {rel:.3e} (P̄ {p:.4e} W, D̄ {d:.4e} W) exceeds {tol:.2e} \
+            "|P̄ - D̄| / {against} = {rel:.3e} (P̄ {p:.4e} W, D̄ = D̄_aero + D̄_s {d:.4e} W) exceeds {tol:.2e} \
              (= {BALANCE_PER_STEP2}·(2π/N)², N = {} steps per cycle)",
             r.stats.steps_per_cycle
         ),

@@ -74,6 +74,10 @@ pub struct SimResult {
     pub mean_positive_power_w: f64,
     /// Mean power delivered to the air, −Q_aero·q̇.
     pub mean_aero_dissipation_w: f64,
+    /// Mean structural dissipation D̄_s = mean q̇_eᵀ β K_e q̇_e
+    /// (docs/model.md §5.1; 0 without structural damping).
+    #[serde(default)]
+    pub mean_structural_dissipation_w: f64,
     /// L̄ / P̄.
     pub lift_per_power_n_per_w: f64,
     /// `status.converged` (kept for callers of the flat field).
@@ -475,7 +479,7 @@ fn step_error(at: Place, e: CycleError) -> SimError {
 }
 
 /// The CSV columns of a [`TimeSeries`], in file order.
-pub fn timeseries_columns(ts: &TimeSeries) -> [(&'static str, &[f64]); 17] {
+pub fn timeseries_columns(ts: &TimeSeries) -> [(&'static str, &[f64]); 18] {
     [
         ("t_s", &ts.t_s),
         ("phi_rad", &ts.phi),
@@ -493,6 +497,7 @@ pub fn timeseries_columns(ts: &TimeSeries) -> [(&'static str, &[f64]); 17] {
         ("power_inertial_w", &ts.power_inertial_w),
         ("power_aero_w", &ts.power_aero_w),
         ("power_elastic_w", &ts.power_elastic_w),
+        ("power_structural_w", &ts.power_structural_w),
         ("driver_torque_nm", &ts.driver_torque_nm),
     ]
 }
@@ -537,6 +542,7 @@ fn reduce(series: TimeSeries, stats: Stats, frequency: f64, status: Status) -> S
         mean_power_w,
         mean_positive_power_w: mean(&positive),
         mean_aero_dissipation_w: mean(&s.power_aero_w),
+        mean_structural_dissipation_w: mean(&s.power_structural_w),
         lift_per_power_n_per_w: mean_lift_n / mean_power_w,
         converged: status.converged,
         status,
