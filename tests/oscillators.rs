@@ -189,16 +189,15 @@ fn the_damped_wing_at_rest_has_multipliers_exp_lambda_t() {
         .map(|&l0| {
             let mut l = l0;
             for _ in 0..4 {
-                let q = &mm * (l * l) + &cc * l + &kk;
+                let q = mm * (l * l) + cc * l + kk;
                 let Some(v) = q
-                    .clone()
                     .lu()
                     .solve(&nalgebra::SVector::<Complex<f64>, NDOF>::repeat(one))
                 else {
                     break;
                 };
                 let v = v.unscale(v.norm());
-                let dq = &mm * (l * 2.0) + &cc;
+                let dq = mm * (l * 2.0) + cc;
                 let step = (v.transpose() * q * v)[0] / (v.transpose() * dq * v)[0];
                 if step.is_finite() {
                     l -= step;

@@ -76,7 +76,7 @@ use super::state::State;
 use super::record::Stats;
 use crate::params::Acceleration;
 use super::dynamics::Dynamics;
-use crate::physics::{dof, DofVec, NDOF};
+use crate::physics::{DofVec, NDOF};
 
 /// Largest Anderson step beyond the plain iterate, in units of the current
 /// cycle-start mismatch.
