@@ -158,13 +158,40 @@ impl Acceleration {
     }
 }
 
+/// How the aerodynamic span integral of docs/model.md §4 is taken over the
+/// `numerics.strips` stations.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum SpanRule {
+    /// Equal-width strips evaluated at their midpoints (the paper's blade
+    /// elements; 50 strips in its cases).
+    Midpoint,
+    /// Gauss–Legendre points and weights along the span, like the plate
+    /// integrals (docs/numerics.md, *The span integral*).
+    Gauss,
+}
+
+impl SpanRule {
+    /// The name in problem files and outputs.
+    pub fn name(self) -> &'static str {
+        match self {
+            SpanRule::Midpoint => "midpoint",
+            SpanRule::Gauss => "gauss",
+        }
+    }
+}
+
 /// Discretisation and solver settings (`Default`: the documented defaults).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 #[non_exhaustive]
 pub struct Numerics {
-    /// Aerodynamic blade-element strips N.
+    /// Aerodynamic blade-element stations N along the span (strips of the
+    /// midpoint rule, points of the Gauss rule).
     pub strips: usize,
+    /// The rule of the aerodynamic span integral.
+    #[serde(default = "default_span_rule")]
+    pub span_rule: SpanRule,
     /// Newmark steps per flapping cycle.
     pub steps_per_cycle: usize,
     /// Give up when no periodic state is found within this many cycles.
@@ -187,6 +214,9 @@ pub struct Numerics {
 fn default_quadrature_points() -> usize {
     8
 }
+fn default_span_rule() -> SpanRule {
+    SpanRule::Midpoint
+}
 fn default_acceleration() -> Acceleration {
     Acceleration::Shooting
 }
@@ -195,6 +225,7 @@ impl Default for Numerics {
     fn default() -> Self {
         Numerics {
             strips: 50,
+            span_rule: default_span_rule(),
             steps_per_cycle: 400,
             max_cycles: 200,
             periodic_tol: 1e-7,
@@ -288,6 +319,8 @@ fn in_range(field: &str, v: usize) -> Result<(), ParamError> {
     }
 }
 
+/// Most points of the Gauss–Legendre span rule ([`SpanRule::Gauss`]).
+pub const MAX_GAUSS_POINTS: usize = 64;
 /// Fewest Newmark steps per cycle (the drive's first harmonics resolved).
 pub const MIN_STEPS_PER_CYCLE: usize = 20;
 /// Most Newmark steps per cycle: the stored final cycle of the 4× retry
@@ -400,6 +433,16 @@ impl Params {
         self.check_tip_speed()?;
         let n = &self.numerics;
         in_range("numerics.strips", n.strips)?;
+        if n.span_rule == SpanRule::Gauss && n.strips > MAX_GAUSS_POINTS {
+            return Err(ParamError::new(
+                "numerics.strips",
+                n.strips,
+                &format!(
+                    "must be an integer in [4, {MAX_GAUSS_POINTS}] with span_rule = \"gauss\" \
+                     (the points of one Gauss–Legendre rule; use \"midpoint\" for more strips)"
+                ),
+            ));
+        }
         if !(MIN_STEPS_PER_CYCLE..=MAX_STEPS_PER_CYCLE).contains(&n.steps_per_cycle) {
             return Err(ParamError::new(
                 "numerics.steps_per_cycle",

@@ -21,7 +21,7 @@ use super::kinematics::{
 };
 use super::structure::{MassMoments, Plate};
 use super::{dof, DofMat, DofVec, NDOF};
-use crate::params::{ParamError, Params, ThoraxModel};
+use crate::params::{ParamError, Params, SpanRule, ThoraxModel};
 
 /// A flexible flapping wing, ready to evaluate.
 #[derive(Clone, Debug)]
@@ -36,7 +36,8 @@ pub struct Model {
     pub k_phi: f64,
     /// Driving inertia m_r l².
     pub driver_inertia: f64,
-    /// Aerodynamic strips (midpoints, width Δx).
+    /// Aerodynamic stations along the span: midpoints of strips of width
+    /// Δx, or Gauss–Legendre points (`numerics.span_rule`).
     pub strips: Vec<Station>,
     /// Gauss stations for the plate integrals.
     pub gauss: Vec<Station>,
@@ -125,7 +126,10 @@ impl Model {
             k_alpha: p.hinge.k_alpha_nm_per_rad,
             k_phi: p.thorax.k_phi_nm_per_rad,
             driver_inertia: p.thorax.driver_mass_kg * p.thorax.lever_m.powi(2),
-            strips: strips(w.span_m, p.numerics.strips),
+            strips: match p.numerics.span_rule {
+                SpanRule::Midpoint => strips(w.span_m, p.numerics.strips),
+                SpanRule::Gauss => gauss(w.span_m, p.numerics.strips),
+            },
             gauss: gauss(w.span_m, p.numerics.quadrature_points),
             damping: DofMat::zeros(),
         };
