@@ -8,14 +8,14 @@
 //! The work counters (`stats`) of each solver are printed once.
 //!
 //! `cargo bench --bench simulate` (filters: `solvers`, `floquet`, `strips`,
-//! `steps_per_cycle`). Kept short (10 samples), since one evaluation takes
+//! `cold_span_rule`, `steps_per_cycle`). Kept short (10 samples), since one evaluation takes
 //! about 0.1 s (Anderson mixing about 0.4 s).
 
 use std::time::Duration;
 
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
 use flapopt::integrate::floquet::analyse;
-use flapopt::params::{Acceleration, Params};
+use flapopt::params::{Acceleration, Params, SpanRule};
 use flapopt::simulate::{simulate_from, PeriodicState};
 use flapopt::test_models::hawkmoth;
 
@@ -174,6 +174,28 @@ fn strips(c: &mut Criterion) {
     g.finish();
 }
 
+/// The span rules side by side, cold from rest with the verdict: the
+/// paper's 50 midpoint strips and the Gauss–Legendre rule at the points the
+/// convergence study of docs/numerics.md (*The span integral*) chose.
+fn span_rule(c: &mut Criterion) {
+    let mut g = quick(c);
+    for (rule, n) in [
+        (SpanRule::Midpoint, 50),
+        (SpanRule::Gauss, 16),
+        (SpanRule::Gauss, 8),
+    ] {
+        let mut p = hawkmoth();
+        p.numerics.span_rule = rule;
+        p.numerics.strips = n;
+        g.bench_with_input(
+            BenchmarkId::new("cold_span_rule", format!("{}_{n}", rule.name())),
+            &p,
+            |b, p| b.iter(|| evaluate(p)),
+        );
+    }
+    g.finish();
+}
+
 fn steps(c: &mut Criterion) {
     let mut g = quick(c);
     for n in [200, 400, 800] {
@@ -190,6 +212,6 @@ criterion_group! {
     name = benches;
     // No plots: they need system fonts, and medians are what is reported.
     config = Criterion::default().without_plots();
-    targets = solvers, floquet, strips, steps
+    targets = solvers, floquet, strips, span_rule, steps
 }
 criterion_main!(benches);
