@@ -186,8 +186,9 @@ impl SpanRule {
 #[serde(deny_unknown_fields)]
 #[non_exhaustive]
 pub struct Numerics {
-    /// Aerodynamic blade-element stations N along the span (strips of the
-    /// midpoint rule, points of the Gauss rule).
+    /// Aerodynamic blade-element stations N along the span (points of the
+    /// Gauss rule, 16 by default; strips of the midpoint rule, 50 in the
+    /// paper).
     pub strips: usize,
     /// The rule of the aerodynamic span integral.
     #[serde(default = "default_span_rule")]
@@ -215,7 +216,7 @@ fn default_quadrature_points() -> usize {
     8
 }
 fn default_span_rule() -> SpanRule {
-    SpanRule::Midpoint
+    SpanRule::Gauss
 }
 fn default_acceleration() -> Acceleration {
     Acceleration::Shooting
@@ -224,7 +225,7 @@ fn default_acceleration() -> Acceleration {
 impl Default for Numerics {
     fn default() -> Self {
         Numerics {
-            strips: 50,
+            strips: 16,
             span_rule: default_span_rule(),
             steps_per_cycle: 400,
             max_cycles: 200,

@@ -47,8 +47,9 @@ fn mean_driver_power_equals_aerodynamic_dissipation() {
 }
 
 /// Doubling the steps per cycle moves L̄ and P̄ by 7.62e-5 and 2.19e-5,
-/// doubling the strips by 1.94e-5 and 5.64e-5 (measured); asserted within
-/// 10× of each.
+/// doubling the default 16 Gauss points of the span rule by 1.55e-11 and
+/// 6.29e-11 (measured; 1.94e-5 and 5.64e-5 from 50 to 100 midpoint
+/// strips); asserted within 10× of each.
 #[test]
 fn results_converge_in_steps_and_strips() {
     let base = run(&hawkmoth());
@@ -58,7 +59,7 @@ fn results_converge_in_steps_and_strips() {
     fine_x.numerics.strips *= 2;
     for (what, p, bound_l, bound_p) in [
         ("steps", fine_t, 7.6e-4, 2.2e-4),
-        ("strips", fine_x, 1.9e-4, 5.6e-4),
+        ("strips", fine_x, 1.6e-10, 6.3e-10),
     ] {
         let r = run(&p);
         let (dl, dp) = (

@@ -124,7 +124,11 @@ fn shooting_matches_plain_marching_and_anderson() {
 /// The monodromy matrix from tangent propagation equals central finite
 /// differences of the cycle map at the rigid benchmark's periodic state
 /// (in scaled units; Newton tolerance tightened so that the differences
-/// resolve it).
+/// resolve it). Measured 1.15e-5 of the largest entry with the default 16
+/// Gauss points (6.3e-6 with 50 midpoint strips): the strip loads are C¹
+/// but not C² where V or Ω change sign, so central differences are only
+/// first-order accurate there, and a Gauss point carries more of the span
+/// than a strip; asserted below 2e-5.
 #[test]
 fn monodromy_matches_finite_differences_of_the_cycle_map() {
     let p = benchmark(ThoraxModel::Rigid);
@@ -176,7 +180,7 @@ fn monodromy_matches_finite_differences_of_the_cycle_map() {
     }
     let err = (&mono - &fd).amax();
     eprintln!("monodromy vs FD: {err:.2e} of max {:.2e}", mono.amax());
-    assert!(err < 1e-5 * mono.amax(), "{err:e} vs {:e}", mono.amax());
+    assert!(err < 2e-5 * mono.amax(), "{err:e} vs {:e}", mono.amax());
 }
 
 /// At rest with no air and the driver held, X = 0 is a periodic orbit of the
@@ -552,7 +556,8 @@ fn default_search_reaches_an_unstable_beetle_orbit_and_says_so() {
 }
 
 /// A step too long for the motion fails every solver alike. At k_α 1.14e-3,
-/// k_φ 8.05e-3 and 60° with 10 strips and 100 steps per cycle, shooting
+/// k_φ 8.05e-3 and 60° with 10 midpoint strips and 100 steps per cycle
+/// (with 10 Gauss points 100 steps converge), shooting
 /// does not converge and plain marching's steps from rest diverge, which
 /// was reported as "the motion runs away"; at 200 steps plain marching from
 /// rest settles on a periodic motion. The search is repeated at the finer
@@ -564,6 +569,7 @@ fn a_runaway_verdict_is_rechecked_with_finer_steps() {
     p.hinge.k_alpha_nm_per_rad = 1.135e-3;
     p.thorax.k_phi_nm_per_rad = 8.05e-3;
     p.drive.amplitude_deg = 60.0;
+    p.numerics.span_rule = flapopt::params::SpanRule::Midpoint;
     p.numerics.strips = 10;
     p.numerics.steps_per_cycle = 100;
     let r = run(&p);

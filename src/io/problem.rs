@@ -441,9 +441,9 @@ mod tests {
 
     #[test]
     fn shipped_problems_validate() {
-        for text in [HAWKMOTH_BENCHMARK, BEETLE_VALIDATION] {
+        for (text, strips) in [(HAWKMOTH_BENCHMARK, 16), (BEETLE_VALIDATION, 50)] {
             let p = ProblemFile::from_toml(text, "t", &[]).unwrap();
-            assert_eq!(p.params.numerics.strips, 50);
+            assert_eq!(p.params.numerics.strips, strips);
             assert_eq!(p.params.numerics.steps_per_cycle, 400);
         }
         let hawk = ProblemFile::from_toml(HAWKMOTH_BENCHMARK, "t", &[]).unwrap();
@@ -557,7 +557,7 @@ mod tests {
 
     #[test]
     fn type_and_missing_errors_name_the_key() {
-        let e = err(&replaced("strips = 50", "strips = \"many\""));
+        let e = err(&replaced("strips = 16", "strips = \"many\""));
         assert!(
             e.contains("numerics.strips: invalid type: string \"many\""),
             "{e}"
