@@ -223,7 +223,7 @@ fn unaffordable_and_unresolvable_inputs_are_refused() {
         &[
             "numerics.steps_per_cycle = 10000000",
             "[20, 100000]",
-            "124 MB",
+            "128 MB",
         ],
     );
     // The case: 1e9 Hz exited 0 with a steady state creating energy.
