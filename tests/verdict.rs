@@ -30,12 +30,10 @@ fn at(p: &Params, x: [f64; 3], i: usize, d: f64) -> Params {
     q
 }
 
-/// Measured: the largest multiplier (0.7908 and 0.5041) moves by at most
-/// 2.0e-8 (benchmark) and 4.9e-10 (Nano Hummingbird) over the ±1e-9 steps,
-/// asserted below 2e-7 (10× the larger); `stable` does not change. Both
-/// are far from |μ| = 1 at the default numerics, so this holds the
-/// verdict's continuity there, not its step convergence (the undamped
-/// benchmark's is 0.79 at 400 steps and 0.90 at 1600).
+/// Measured: the largest multiplier (0.8758, refined to 800 steps per
+/// cycle, and 0.5041 at 400) moves by at most 1.2e-8 (benchmark) and
+/// 4.9e-10 (Nano Hummingbird) over the ±1e-9 steps, asserted below 2e-7;
+/// `stable` does not change.
 #[test]
 fn no_flip_of_the_verdict_between_designs_1e_9_apart() {
     for (name, x) in [

@@ -88,7 +88,7 @@ pub enum Constraint {
     MaxDriverPowerW(f64),
     /// `require_stable`: the largest Floquet multiplier (in-plane pair
     /// excluded) ≤ limit = 1: g = 1 − |μ|max/limit (NaN, so infeasible,
-    /// when the orbit has no multipliers).
+    /// when the orbit has no multipliers or its verdict is unresolved).
     MaxFloquetModulus(f64),
 }
 
@@ -151,6 +151,9 @@ impl Constraint {
             Constraint::MaxTipBendingDeg(l) => 1.0 - r.amplitude_deg.tip_bending / l,
             Constraint::MaxDriverTorqueNm(l) => peaks().map_or(f64::NAN, |p| 1.0 - p.torque_nm / l),
             Constraint::MaxDriverPowerW(l) => peaks().map_or(f64::NAN, |p| 1.0 - p.power_w / l),
+            // An unresolved verdict (its margin within its error after
+            // the refinements, `simulate::refine_verdict`) is infeasible.
+            Constraint::MaxFloquetModulus(_) if !r.stability.resolved => f64::NAN,
             Constraint::MaxFloquetModulus(l) => 1.0 - r.stability.max_floquet_modulus / l,
         }
     }

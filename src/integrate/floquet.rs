@@ -38,6 +38,21 @@ pub struct Stability {
     /// plus that cycle's mirror offset (`integrate::cycle::Marched::
     /// mirror_offset`); at most `integrate::periodic::FLOQUET_OFFSET`.
     pub monodromy_offset: f64,
+    /// The estimated discretisation error of `max_floquet_modulus`: its
+    /// change over the last doubling of the steps per cycle, computed only
+    /// where the margin | |μ| − 1 | was within `simulate::VERDICT_BAND`
+    /// (docs/numerics.md, *The verdict's error*); `None` elsewhere.
+    #[serde(default)]
+    pub modulus_error: Option<f64>,
+    /// The steps per cycle of the orbit these multipliers belong to (twice
+    /// or more the result's where the verdict was refined; 0 when unknown).
+    #[serde(default)]
+    pub verdict_steps: usize,
+    /// Whether the margin | |μ| − 1 | exceeds `modulus_error` (true where
+    /// the margin is beyond the band and no error was estimated; false
+    /// without multipliers; a record without the field reads as true).
+    #[serde(default = "unrefined")]
+    pub resolved: bool,
 }
 
 impl Default for Stability {
@@ -50,6 +65,9 @@ impl Default for Stability {
             in_plane_rule: RULE,
             multipliers: Vec::new(),
             monodromy_offset: f64::NAN,
+            modulus_error: None,
+            verdict_steps: 0,
+            resolved: false,
         }
     }
 }
@@ -66,6 +84,11 @@ impl Stability {
             (false, true) => "UNKNOWN",
         }
     }
+}
+
+/// A recorded verdict without the `resolved` field was never refined.
+fn unrefined() -> bool {
+    true
 }
 
 /// The rule of a recorded result read back (this code has only one).
@@ -150,6 +173,9 @@ pub fn analyse(m: &DMatrix<f64>) -> Stability {
         in_plane_rule: RULE,
         multipliers: mu.iter().map(|c| [c.re, c.im]).collect(),
         monodromy_offset: 0.0,
+        modulus_error: None,
+        verdict_steps: 0,
+        resolved: max_rest.is_finite(),
     }
 }
 

@@ -207,9 +207,16 @@ pub fn simulate_text(origin: &str, r: &SimResult) -> String {
         let _ = writeln!(t, "  SUSPECT                   {v}");
     }
     let st = &r.stability;
+    let error = st.modulus_error.map_or(String::new(), |e| {
+        format!(
+            " ± {e:.2e} at {} steps per cycle{}",
+            st.verdict_steps,
+            if st.resolved { "" } else { ", UNRESOLVED" }
+        )
+    });
     let _ = writeln!(
         t,
-        "  stability                 {} (largest Floquet multiplier |μ| {:.4}; in-plane u pair |μ| {:.6}, excluded)",
+        "  stability                 {} (largest Floquet multiplier |μ| {:.4}{error}; in-plane u pair |μ| {:.6}, excluded)",
         st.verdict(),
         st.max_floquet_modulus,
         st.in_plane_modulus
@@ -261,6 +268,9 @@ pub(crate) mod tests {
                 in_plane_rule: "test",
                 multipliers: vec![[0.99999, 0.0], [0.0, 0.63]],
                 monodromy_offset: 0.0,
+                modulus_error: None,
+                verdict_steps: 400,
+                resolved: true,
             },
             periodic_state: PeriodicState::default(),
             cycles: 12,

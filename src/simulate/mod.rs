@@ -411,14 +411,7 @@ fn search(
                     fallback_from: None,
                     refined_from: None,
                 };
-                let stability = p
-                    .monodromy
-                    .as_ref()
-                    .map(|(m, offset)| Stability {
-                        monodromy_offset: *offset,
-                        ..analyse(&Scale::of(model).monodromy(m))
-                    })
-                    .unwrap_or_default();
+                let stability = refine_verdict(model, &attempt, &p.start, orbit_stability(model, &p));
                 let state = PeriodicState {
                     w: p.start.0.into(),
                     wd: p.start.1.into(),
@@ -451,6 +444,76 @@ fn search(
             }
         }
     }
+}
+
+/// The Floquet verdict of a converged orbit's monodromy (default, not
+/// stable, without one).
+fn orbit_stability(model: &Model, p: &crate::integrate::periodic::Periodic) -> Stability {
+    p.monodromy
+        .as_ref()
+        .map(|(m, offset)| Stability {
+            monodromy_offset: *offset,
+            ..analyse(&Scale::of(model).monodromy(m))
+        })
+        .unwrap_or_default()
+}
+
+/// Margins | |μ| − 1 | below which the verdict is refined
+/// ([`refine_verdict`]): five times the largest change of the largest
+/// multiplier from 400 to 1600 steps per cycle at the damped optima
+/// (0.05, docs/numerics.md, *The verdict's error*).
+pub const VERDICT_BAND: f64 = 0.25;
+
+/// Doublings of the steps per cycle the verdict may be refined by.
+pub const VERDICT_DOUBLINGS: usize = 3;
+
+/// The verdict with its error (docs/numerics.md, *The verdict's error*):
+/// where the margin | |μ| − 1 | of `s` is within [`VERDICT_BAND`], the
+/// same orbit is solved again at twice the steps per cycle (shooting from
+/// its periodic state) and the change of the largest multiplier is its
+/// error estimate; the steps are doubled again, up to
+/// [`VERDICT_DOUBLINGS`] times, until the margin exceeds the estimate
+/// (`resolved`). The finest multipliers are reported and `stable` is
+/// theirs. A refinement that fails leaves the last verdict unresolved.
+fn refine_verdict(
+    model: &Model,
+    set: &PeriodicSettings,
+    start: &(DofVec, DofVec),
+    mut s: Stability,
+) -> Stability {
+    s.verdict_steps = set.steps_per_cycle;
+    let mut last = s.max_floquet_modulus;
+    if !last.is_finite() || (last - 1.0).abs() > VERDICT_BAND {
+        return s;
+    }
+    s.resolved = false;
+    let (mut at, mut from) = (*set, *start);
+    for _ in 0..VERDICT_DOUBLINGS {
+        at.steps_per_cycle *= 2;
+        if at.steps_per_cycle > crate::params::MAX_STEPS_PER_CYCLE {
+            break;
+        }
+        let Ok(p) = steady_state_from(model, &at, Some(&from)) else {
+            break;
+        };
+        let fine = orbit_stability(model, &p);
+        if !fine.max_floquet_modulus.is_finite() {
+            break;
+        }
+        let error = (fine.max_floquet_modulus - last).abs();
+        last = fine.max_floquet_modulus;
+        from = p.start;
+        s = Stability {
+            modulus_error: Some(error),
+            verdict_steps: at.steps_per_cycle,
+            resolved: (last - 1.0).abs() > error,
+            ..fine
+        };
+        if s.resolved {
+            break;
+        }
+    }
+    s
 }
 
 /// Refinements (doublings of the steps per cycle) tried after a failed step.
