@@ -35,12 +35,12 @@ pub struct Status {
     /// Whether the search started from a given state ([`simulate_from`]).
     pub warm_start: bool,
     /// Why the requested solver gave no periodic state, when `solver` is a
-    /// fallback from rest ([`simulate_model_from`]).
+    /// fallback from rest (`simulate_model_from`).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub fallback_from: Option<String>,
     /// The steps per cycle requested, when the result was marched with more
     /// (`stats.steps_per_cycle`): after a failed step, or a "runs away"
-    /// verdict at the fewer ([`simulate_model_from`]).
+    /// verdict at the fewer (`simulate_model_from`).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub refined_from: Option<usize>,
 }
@@ -159,7 +159,7 @@ pub enum SimError {
         tol: f64,
     },
     /// No solver reached a periodic state: the requested one, then Anderson
-    /// mixing and plain marching from rest ([`simulate_model_from`]); the
+    /// mixing and plain marching from rest (`simulate_model_from`); the
     /// verdict says what plain marching from rest does instead.
     #[error("no periodic state: {requested}: {first}; {}; {verdict}", fallbacks(tried))]
     NoPeriodicState {
