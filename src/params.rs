@@ -47,6 +47,11 @@ pub struct Wing {
     /// Distance r_0 of the wing root from the flapping axis.
     #[serde(default)]
     pub root_offset_m: f64,
+    /// Structural damping ratio ζ_s of the lowest elastic mode (Rayleigh
+    /// stiffness-proportional, docs/model.md §5.1; 0, the default, is the
+    /// paper's lossless plate).
+    #[serde(default)]
+    pub structural_damping_ratio: f64,
 }
 
 /// The wing-root pitch spring (docs/model.md §3).
@@ -153,13 +158,41 @@ impl Acceleration {
     }
 }
 
+/// How the aerodynamic span integral of docs/model.md §4 is taken over the
+/// `numerics.strips` stations.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum SpanRule {
+    /// Equal-width strips evaluated at their midpoints (the paper's blade
+    /// elements; 50 strips in its cases).
+    Midpoint,
+    /// Gauss–Legendre points and weights along the span, like the plate
+    /// integrals (docs/numerics.md, *The span integral*).
+    Gauss,
+}
+
+impl SpanRule {
+    /// The name in problem files and outputs.
+    pub fn name(self) -> &'static str {
+        match self {
+            SpanRule::Midpoint => "midpoint",
+            SpanRule::Gauss => "gauss",
+        }
+    }
+}
+
 /// Discretisation and solver settings (`Default`: the documented defaults).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 #[non_exhaustive]
 pub struct Numerics {
-    /// Aerodynamic blade-element strips N.
+    /// Aerodynamic blade-element stations N along the span (points of the
+    /// Gauss rule, 16 by default; strips of the midpoint rule, 50 in the
+    /// paper).
     pub strips: usize,
+    /// The rule of the aerodynamic span integral.
+    #[serde(default = "default_span_rule")]
+    pub span_rule: SpanRule,
     /// Newmark steps per flapping cycle.
     pub steps_per_cycle: usize,
     /// Give up when no periodic state is found within this many cycles.
@@ -182,6 +215,9 @@ pub struct Numerics {
 fn default_quadrature_points() -> usize {
     8
 }
+fn default_span_rule() -> SpanRule {
+    SpanRule::Gauss
+}
 fn default_acceleration() -> Acceleration {
     Acceleration::Shooting
 }
@@ -189,7 +225,8 @@ fn default_acceleration() -> Acceleration {
 impl Default for Numerics {
     fn default() -> Self {
         Numerics {
-            strips: 50,
+            strips: 16,
+            span_rule: default_span_rule(),
             steps_per_cycle: 400,
             max_cycles: 200,
             periodic_tol: 1e-7,
@@ -283,15 +320,21 @@ fn in_range(field: &str, v: usize) -> Result<(), ParamError> {
     }
 }
 
+/// Most points of the Gauss–Legendre span rule ([`SpanRule::Gauss`]).
+pub const MAX_GAUSS_POINTS: usize = 64;
 /// Fewest Newmark steps per cycle (the drive's first harmonics resolved).
 pub const MIN_STEPS_PER_CYCLE: usize = 20;
 /// Most Newmark steps per cycle: the stored final cycle of the 4× retry
 /// stays near 150 MB.
 pub const MAX_STEPS_PER_CYCLE: usize = 100_000;
 /// Bytes stored per step of the final cycle: the state (t, w, ẇ, ẅ: 22
-/// numbers) plus the 17 recorded histories, 8 bytes each (measured by
+/// numbers) plus the 18 recorded histories, 8 bytes each (measured by
 /// `size_of` in `tests/validation.rs`).
-pub const STORED_BYTES_PER_STEP: usize = 8 * (22 + 17);
+pub const STORED_BYTES_PER_STEP: usize = 8 * (22 + 18);
+/// Largest structural damping ratio ζ_s (docs/model.md §5.1): critical
+/// damping of the lowest elastic mode; measured material damping of wings
+/// and polymer films is a few per cent.
+pub const MAX_DAMPING_RATIO: f64 = 1.0;
 /// Speed of sound in air at 20 °C (m/s).
 pub const SPEED_OF_SOUND_M_S: f64 = 343.0;
 /// Highest tip Mach number: the quasi-steady aerodynamics of docs/model.md §4 is
@@ -349,6 +392,16 @@ impl Params {
             ));
         }
         non_negative("wing.root_offset_m", w.root_offset_m)?;
+        if !(0.0..=MAX_DAMPING_RATIO).contains(&w.structural_damping_ratio) {
+            return Err(ParamError::new(
+                "wing.structural_damping_ratio",
+                shown(w.structural_damping_ratio),
+                &format!(
+                    "must lie in [0, {MAX_DAMPING_RATIO}] (the damping ratio of the lowest elastic \
+                     mode; 1 is critical damping)"
+                ),
+            ));
+        }
         non_negative("hinge.k_alpha_nm_per_rad", self.hinge.k_alpha_nm_per_rad)?;
         let t = &self.thorax;
         non_negative("thorax.k_phi_nm_per_rad", t.k_phi_nm_per_rad)?;
@@ -381,6 +434,16 @@ impl Params {
         self.check_tip_speed()?;
         let n = &self.numerics;
         in_range("numerics.strips", n.strips)?;
+        if n.span_rule == SpanRule::Gauss && n.strips > MAX_GAUSS_POINTS {
+            return Err(ParamError::new(
+                "numerics.strips",
+                n.strips,
+                &format!(
+                    "must be an integer in [4, {MAX_GAUSS_POINTS}] with span_rule = \"gauss\" \
+                     (the points of one Gauss–Legendre rule; use \"midpoint\" for more strips)"
+                ),
+            ));
+        }
         if !(MIN_STEPS_PER_CYCLE..=MAX_STEPS_PER_CYCLE).contains(&n.steps_per_cycle) {
             return Err(ParamError::new(
                 "numerics.steps_per_cycle",

@@ -47,8 +47,9 @@ fn mean_driver_power_equals_aerodynamic_dissipation() {
 }
 
 /// Doubling the steps per cycle moves L̄ and P̄ by 7.62e-5 and 2.19e-5,
-/// doubling the strips by 1.94e-5 and 5.64e-5 (measured); asserted within
-/// 10× of each.
+/// doubling the default 16 Gauss points of the span rule by 1.55e-11 and
+/// 6.29e-11 (measured; 1.94e-5 and 5.64e-5 from 50 to 100 midpoint
+/// strips); asserted within 10× of each.
 #[test]
 fn results_converge_in_steps_and_strips() {
     let base = run(&hawkmoth());
@@ -58,7 +59,7 @@ fn results_converge_in_steps_and_strips() {
     fine_x.numerics.strips *= 2;
     for (what, p, bound_l, bound_p) in [
         ("steps", fine_t, 7.6e-4, 2.2e-4),
-        ("strips", fine_x, 1.9e-4, 5.6e-4),
+        ("strips", fine_x, 1.6e-10, 6.3e-10),
     ] {
         let r = run(&p);
         let (dl, dp) = (
@@ -190,5 +191,51 @@ fn periodic_solver_does_not_move_the_means() {
         rel(pw, solved.mean_power_w) < 5.4e-6,
         "P̄ marched {pw} vs solved {}",
         solved.mean_power_w
+    );
+}
+
+/// With structural damping (docs/model.md §5.1) the driver supplies both
+/// dissipations, P̄ = D̄_aero + D̄_s, to the trapezoidal rule's O(Δt²):
+/// measured 1.31e-5 at ζ_s = 2 % and 1.36e-5 at 5 % (D̄_s/D̄ = 7.4e-4 and
+/// 1.7e-3, so leaving D̄_s out would fail), asserted within 10×; D̄_s grows
+/// with ζ_s; and without air P̄ = D̄_s alone, measured 1.44e-4, asserted
+/// within 10×.
+#[test]
+fn mean_driver_power_equals_both_dissipations_with_structural_damping() {
+    let mut last = 0.0;
+    for zeta in [0.02, 0.05] {
+        let mut p = hawkmoth();
+        p.wing.structural_damping_ratio = zeta;
+        let r = run(&p);
+        let (a, s) = (r.mean_aero_dissipation_w, r.mean_structural_dissipation_w);
+        let e = rel(r.mean_power_w, a + s);
+        eprintln!(
+            "ζ_s {zeta}: P̄ {:.6e}, D̄_aero {a:.6e}, D̄_s {s:.3e}, balance {e:.2e}",
+            r.mean_power_w
+        );
+        assert!(
+            e < 1.4e-4,
+            "ζ_s {zeta}: P̄ {} vs {a} + {s} ({e:.1e})",
+            r.mean_power_w
+        );
+        assert!(s > last, "ζ_s {zeta}: D̄_s {s} not above {last}");
+        last = s;
+    }
+    // Without air the structural damping is all the driver feeds.
+    let mut p = hawkmoth();
+    p.wing.structural_damping_ratio = 0.02;
+    p.air.density_kg_m3 = 0.0;
+    let r = run(&p);
+    let e = rel(r.mean_power_w, r.mean_structural_dissipation_w);
+    eprintln!(
+        "no air: P̄ {:.6e}, D̄_s {:.6e}, balance {e:.2e}",
+        r.mean_power_w, r.mean_structural_dissipation_w
+    );
+    assert_eq!(r.mean_aero_dissipation_w, 0.0);
+    assert!(
+        e < 1.4e-3,
+        "no air: P̄ {} vs D̄_s {} ({e:.1e})",
+        r.mean_power_w,
+        r.mean_structural_dissipation_w
     );
 }

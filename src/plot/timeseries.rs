@@ -112,7 +112,17 @@ pub fn write_timeseries_pngs(
                 line("aerodynamic", ts.power_aero_w.clone(), 2),
                 line("inertial (dT/dt)", ts.power_inertial_w.clone(), 2),
                 line("elastic (dV/dt)", ts.power_elastic_w.clone(), 2),
-            ],
+            ]
+            .into_iter()
+            .chain(
+                // Structural damping's dissipation, where the wing has any
+                // (docs/model.md §5.1).
+                ts.power_structural_w
+                    .iter()
+                    .any(|&p| p != 0.0)
+                    .then(|| line("structural damping", ts.power_structural_w.clone(), 2)),
+            )
+            .collect(),
         },
     ];
     let mut written = Vec::new();

@@ -74,6 +74,7 @@ pub(crate) mod tests {
             mean_power_w: 0.05,
             mean_positive_power_w: 0.07,
             mean_aero_dissipation_w: 0.04,
+            mean_structural_dissipation_w: 0.0,
             lift_per_power_n_per_w: 0.42,
             converged: true,
             status: Status {
@@ -94,6 +95,9 @@ pub(crate) mod tests {
                 in_plane_rule: "test",
                 multipliers: vec![[0.99999, 0.0], [0.0, 0.63]],
                 monodromy_offset: 0.0,
+                modulus_error: None,
+                verdict_steps: 400,
+                resolved: true,
             },
             periodic_state: PeriodicState::default(),
             cycles: 12,
@@ -127,6 +131,7 @@ pub(crate) mod tests {
                 power_inertial_w: col(1.0),
                 power_aero_w: col(1.0),
                 power_elastic_w: col(1.0),
+                power_structural_w: col(0.0),
                 driver_torque_nm: col(1.0),
             },
         }

@@ -71,6 +71,11 @@ pub fn simulate_text(origin: &str, r: &SimResult) -> String {
     );
     let _ = writeln!(
         t,
+        "  structural dissipation    {}",
+        qty(r.mean_structural_dissipation_w, "W")
+    );
+    let _ = writeln!(
+        t,
         "  lift per power PL = L̄/P̄   {}",
         qty(r.lift_per_power_n_per_w, "N/W")
     );
@@ -108,9 +113,16 @@ pub fn simulate_text(origin: &str, r: &SimResult) -> String {
         let _ = writeln!(t, "  SUSPECT                   {v}");
     }
     let st = &r.stability;
+    let error = st.modulus_error.map_or(String::new(), |e| {
+        format!(
+            " ± {e:.2e} at {} steps per cycle{}",
+            st.verdict_steps,
+            if st.resolved { "" } else { ", UNRESOLVED" }
+        )
+    });
     let _ = writeln!(
         t,
-        "  stability                 {} (largest Floquet multiplier |μ| {:.4}; in-plane u pair |μ| {:.6}, excluded)",
+        "  stability                 {} (largest Floquet multiplier |μ| {:.4}{error}; in-plane u pair |μ| {:.6}, excluded)",
         st.verdict(),
         st.max_floquet_modulus,
         st.in_plane_modulus
@@ -148,6 +160,7 @@ mod tests {
             "mean_power_w",
             "mean_positive_power_w",
             "mean_aero_dissipation_w",
+            "mean_structural_dissipation_w",
             "lift_per_power_n_per_w",
             "converged",
             "status",
@@ -181,7 +194,8 @@ mod tests {
             lines.next().unwrap(),
             "t_s,phi_rad,phi_w_rad,alpha_rad,tip_twist_rad,tip_bending_rad,u_m,lift_n,\
              lift_translational_n,lift_rotational_n,lift_coupling_n,lift_added_mass_n,\
-             power_w,power_inertial_w,power_aero_w,power_elastic_w,driver_torque_nm"
+             power_w,power_inertial_w,power_aero_w,power_elastic_w,power_structural_w,\
+             driver_torque_nm"
         );
         assert_eq!(lines.count(), 4);
         std::fs::remove_dir_all(&dir).unwrap();
