@@ -18,12 +18,20 @@
 //! let mut problem = ProblemFile::hawkmoth_benchmark();
 //! problem.params = params;
 //! let design = problem.design(Some(0.018))?; // maximise PL at L ≥ 0.018 N
-//! let settings = Settings { method: Method::Surrogate, budget: 12, ..Settings::default() };
+//! let settings = Settings::new(Method::Surrogate).budget(12).seed(1);
 //! let run = optimize(&design, &settings, None)?;
 //! let best = run.best_record().expect("at least one evaluation");
 //! println!("{:?} → PL {:?}", design.to_physical(&best.x), best.objective());
 //! # Ok::<(), flapopt::Error>(())
 //! ```
+//!
+//! Features: `cli` (default) builds the `flapopt` command line (clap,
+//! indicatif, ctrlc); `cargo build --lib --no-default-features` builds the
+//! simulator, the design problem and the optimizers alone. The plots of the
+//! command line's `--out` files are drawn by plotters (pure Rust, no system
+//! libraries), which the library's output code uses too, so it has no
+//! feature of its own. Python bindings live in `python/` (the `flapopt`
+//! package, built with maturin).
 //!
 //! The public API is this page: parameters ([`Params`], loaded from a problem
 //! file by [`ProblemFile`]), one simulation ([`simulate`] → [`SimResult`]),
@@ -44,7 +52,9 @@
 //! - `design`: the wing design problem (`[optimize]`, `[vehicle]`);
 //! - `study`: parameter sweeps over a grid, sharded for job arrays;
 //! - `io`: problem files, overrides, JSON/CSV/plot output;
-//! - `cli`: the `flapopt` command line.
+//! - `cli`: the `flapopt` command line (the `cli` feature).
+
+#![cfg_attr(not(feature = "internals"), warn(missing_docs))]
 
 /// Declares internal modules: `pub(crate)`, or public but hidden from the
 /// documentation under the `internals` feature (for this crate's tests,
@@ -80,7 +90,9 @@ internal! {
 /// The `flapopt` command line (used by the binary; not part of the library API).
 /// Its doc comments are clap's help texts, which name `[sections]` of the
 /// problem file: they are no intra-doc links.
+#[cfg(feature = "cli")]
 #[doc(hidden)]
+#[allow(missing_docs)]
 #[allow(rustdoc::broken_intra_doc_links, rustdoc::private_intra_doc_links)]
 pub mod cli;
 
@@ -93,14 +105,14 @@ pub use design::{
 pub use error::Error;
 pub use io::{parse_overrides, Override, ProblemError, ProblemFile};
 pub use optimize::{
-    optimize, ConstrainedProblem, Evaluation, Method, OptError, OptResult, Record, Settings,
-    StopReason,
+    optimize, optimize_until, Alternative, ConstrainedProblem, Evaluation, Failure, Method,
+    OptError, OptResult, Record, Settings, StopReason,
 };
 pub use params::{
     Acceleration, Air, Drive, Hinge, Numerics, ParamError, Params, Thorax, ThoraxModel, Waveform,
     Wing,
 };
 pub use simulate::{
-    simulate, simulate_from, Amplitudes, PeriodicState, SimError, SimResult, Stability, Stats,
-    Status, TimeSeries,
+    simulate, simulate_from, Amplitudes, PeriodicState, Place, SimError, SimResult, Stability,
+    StabilityVerdict, Stats, Status, TimeSeries, Verdict, Violation,
 };

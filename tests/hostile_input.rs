@@ -3,7 +3,7 @@
 //! random valid designs inside the documented ranges either load/converge or
 //! return a typed error, and every error is one line.
 
-use flapopt::{parse_overrides, simulate, ProblemFile};
+use flapopt::{parse_overrides, simulate, ProblemFile, StabilityVerdict};
 use proptest::prelude::*;
 
 /// The benchmark file, a realistic starting point for mutations.
@@ -163,12 +163,12 @@ fn absurd_stiffnesses_finish_with_an_honest_verdict() {
                 let st = &r.stability;
                 let verdict = st.verdict();
                 assert_eq!(
-                    verdict == "UNKNOWN",
+                    verdict == StabilityVerdict::Unknown,
                     st.multipliers.is_empty(),
                     "{set}: {st:?}"
                 );
                 assert_eq!(
-                    verdict == "stable",
+                    verdict == StabilityVerdict::Stable,
                     st.max_floquet_modulus < 1.0,
                     "{set}: {st:?}"
                 );

@@ -8,7 +8,8 @@ use std::sync::Mutex;
 
 use flapopt::optimize::test_problems::{all, reference_settings, HsProblem};
 use flapopt::optimize::{
-    optimize, ConstrainedProblem, Evaluation, Method, OptError, Record, Settings, StopReason,
+    optimize, ConstrainedProblem, Evaluation, Failure, Method, OptError, Record, Settings,
+    StopReason,
 };
 
 /// Relative accuracy demanded in the objective.
@@ -189,7 +190,11 @@ fn failures_are_recorded_not_panics() {
         }
         for f in &failures {
             let reason = f.outcome.as_ref().expect_err("failure");
-            assert!(reason == "no periodic state" || reason == "evaluation panicked");
+            assert!(
+                *reason == Failure::Problem("no periodic state".into())
+                    || *reason == Failure::Panicked,
+                "{reason}"
+            );
             assert!(!f.is_feasible());
         }
         let best = r.best_record().expect("a feasible point");

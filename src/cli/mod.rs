@@ -41,8 +41,8 @@ pub struct Cli {
 
 /// clap's parser for a number whose allowed values are `rule` (checked later
 /// with the other values): text that is no such number gets the rule in its
-/// error too, e.g. "invalid value '1.5' for '--budget <N>': must be an
-/// integer >= 1 (simulations)".
+/// error too, e.g. `invalid value '1.5' for '--budget <N>': must be an
+/// integer >= 1 (simulations)`.
 fn number<T: std::str::FromStr>(
     rule: &'static str,
 ) -> impl Fn(&str) -> Result<T, String> + Clone + Send + Sync + 'static {

@@ -50,7 +50,7 @@ pub struct OptimizeArgs {
 #[derive(Debug, Args)]
 pub struct RunArgs {
     /// Optimizer (default: the file's `optimize.method`).
-    #[arg(long, value_enum, value_name = "M")]
+    #[arg(long, value_name = "M", value_parser = method_parser())]
     pub method: Option<Method>,
     /// Maximum number of simulations (of each optimisation).
     #[arg(long, value_name = "N", allow_negative_numbers = true,
@@ -60,6 +60,14 @@ pub struct RunArgs {
     #[arg(long, value_name = "N", allow_negative_numbers = true,
           value_parser = super::number::<u64>(SEED_RULE))]
     pub seed: Option<u64>,
+}
+
+/// clap's parser of `--method`: the names of [`Method::ALL`] (listed in
+/// `--help` and in the error for any other name).
+fn method_parser() -> impl clap::builder::TypedValueParser<Value = Method> {
+    use clap::builder::TypedValueParser as _;
+    clap::builder::PossibleValuesParser::new(Method::ALL.map(Method::name))
+        .map(|name| name.parse::<Method>().expect("a listed method name parses"))
 }
 
 impl RunArgs {

@@ -19,10 +19,14 @@ use crate::simulate::{simulate, SimError, SimResult, TimeSeries};
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
 #[non_exhaustive]
 pub enum DesignError {
+    /// A field out of its range.
     #[error("{key} = {value}: {allowed}")]
     Invalid {
+        /// The dotted key, e.g. `optimize.min_lift_n`.
         key: String,
+        /// The value given.
         value: String,
+        /// What is allowed, in words.
         allowed: String,
     },
     /// A missing section or a combination that cannot work.
@@ -34,23 +38,45 @@ pub enum DesignError {
 /// optimizer, never a panic).
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
 pub enum EvalError {
+    /// A point with the wrong number of coordinates.
     #[error("expected {expected} variables, got {got}")]
-    Dimension { expected: usize, got: usize },
+    Dimension {
+        /// The problem's number of design variables.
+        expected: usize,
+        /// The point's length.
+        got: usize,
+    },
+    /// The simulation gave no result.
     #[error("{0}")]
     Simulation(#[from] SimError),
+    /// The simulation ended without a periodic state.
     #[error("no periodic state after {cycles} cycles")]
-    NotPeriodic { cycles: usize },
+    NotPeriodic {
+        /// Cycles integrated.
+        cycles: usize,
+    },
     /// A result that failed a self-check (let through by
     /// `numerics.allow_suspect`): never a usable design point.
     #[error("suspect result: {0}")]
     Suspect(String),
+    /// The mean power in PL is not positive.
     #[error("mean power {power:e} W is not positive: PL undefined")]
-    PowerNotPositive { power: f64 },
+    PowerNotPositive {
+        /// The mean power (W).
+        power: f64,
+    },
+    /// PL is NaN or infinite.
     #[error("non-finite lift per power (lift {lift:e} N)")]
-    NonFiniteObjective { lift: f64 },
+    NonFiniteObjective {
+        /// The mean lift (N).
+        lift: f64,
+    },
     /// A driver-peak constraint on a result without its final cycle.
     #[error("constraint {constraint} has no value (no final cycle)")]
-    NoFinalCycle { constraint: &'static str },
+    NoFinalCycle {
+        /// The constraint's key.
+        constraint: &'static str,
+    },
 }
 
 fn invalid(key: &str, value: impl ToString, allowed: impl ToString) -> DesignError {
@@ -128,6 +154,7 @@ impl Constraint {
         }
     }
 
+    /// The constraint's limit (N, W, degrees, N·m, or 1 for the Floquet modulus).
     pub fn limit(&self) -> f64 {
         match *self {
             Constraint::MinLiftN(l)
@@ -310,14 +337,17 @@ impl WingDesign {
         })
     }
 
+    /// The design variables with their boxes, in coordinate order.
     pub fn variables(&self) -> &[(DesignVariable, VariableSpec)] {
         &self.variables
     }
 
+    /// The constraints, in the order of the evaluation's values.
     pub fn constraints(&self) -> &[Constraint] {
         &self.constraints
     }
 
+    /// Which mean power divides the lift in PL.
     pub fn power(&self) -> PowerMeasure {
         self.power
     }

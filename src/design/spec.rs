@@ -12,6 +12,7 @@ use crate::params::Params;
 #[serde(deny_unknown_fields)]
 #[non_exhaustive]
 pub struct OptimizeSpec {
+    /// What to maximise (PL).
     #[serde(default)]
     pub objective: Objective,
     /// Which mean power divides the lift in PL.
@@ -45,11 +46,37 @@ pub struct OptimizeSpec {
     /// Maximum number of simulations; the optimizer's default when absent.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub budget: Option<usize>,
+    /// Seed of the stochastic optimizers; the optimizer's default when absent.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub seed: Option<u64>,
     /// The design variables, each with its box and scale.
     pub variables: BTreeMap<DesignVariable, VariableSpec>,
 }
+
+impl OptimizeSpec {
+    /// Maximise PL (net power) over `variables`, with no constraint and
+    /// the optimizer's defaults (the problem file's defaults); set the
+    /// other fields after, e.g. `spec.min_lift_n = Some(0.018)`.
+    pub fn new(variables: impl IntoIterator<Item = (DesignVariable, VariableSpec)>) -> OptimizeSpec {
+        OptimizeSpec {
+            objective: Objective::default(),
+            power: PowerMeasure::default(),
+            min_lift_n: None,
+            max_power_w: None,
+            max_pitch_amplitude_deg: None,
+            max_tip_bending_deg: None,
+            max_driver_torque_nm: None,
+            max_driver_power_w: None,
+            require_stable: false,
+            method: None,
+            budget: None,
+            seed: None,
+            variables: variables.into_iter().collect(),
+        }
+    }
+}
+
+/// The objective of `[optimize]`.
 
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
@@ -59,6 +86,7 @@ pub enum Objective {
     LiftPerPower,
 }
 
+/// Which mean power divides the lift in PL (`optimize.power`).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum PowerMeasure {
@@ -72,12 +100,16 @@ pub enum PowerMeasure {
 /// A model parameter the optimizer may change.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize, Deserialize)]
 pub enum DesignVariable {
+    /// Wing-root pitch stiffness k_α (N·m/rad).
     #[serde(rename = "k_alpha_nm_per_rad")]
     KAlpha,
+    /// Thorax stiffness k_φ (N·m/rad).
     #[serde(rename = "k_phi_nm_per_rad")]
     KPhi,
+    /// Drive amplitude (degrees).
     #[serde(rename = "amplitude_deg")]
     Amplitude,
+    /// Drive frequency (Hz).
     #[serde(rename = "frequency_hz")]
     Frequency,
 }
@@ -112,6 +144,7 @@ impl DesignVariable {
         }
     }
 
+    /// Its value in `p`.
     pub fn get(self, p: &Params) -> f64 {
         match self {
             DesignVariable::KAlpha => p.hinge.k_alpha_nm_per_rad,
@@ -121,6 +154,7 @@ impl DesignVariable {
         }
     }
 
+    /// Sets it in `p`.
     pub fn set(self, p: &mut Params, value: f64) {
         *self.slot(p) = value;
     }
@@ -130,8 +164,11 @@ impl DesignVariable {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct VariableSpec {
+    /// Lower bound (physical units).
     pub min: f64,
+    /// Upper bound (physical units).
     pub max: f64,
+    /// How [min, max] maps onto the optimizer's [0, 1] (default linear).
     #[serde(default)]
     pub scale: Scale,
     /// Optional starting value (physical units, inside [min, max]).
@@ -143,12 +180,24 @@ pub struct VariableSpec {
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum Scale {
+    /// Uniform in the value.
     #[default]
     Linear,
+    /// Uniform in its logarithm (min > 0).
     Log,
 }
 
 impl VariableSpec {
+    /// The box [min, max] on `scale`, no start value.
+    pub fn new(min: f64, max: f64, scale: Scale) -> VariableSpec {
+        VariableSpec {
+            min,
+            max,
+            scale,
+            start: None,
+        }
+    }
+
     /// Physical value at normalised coordinate `u` (clamped to [0, 1]).
     pub fn from_unit(&self, u: f64) -> f64 {
         let u = u.clamp(0.0, 1.0);
@@ -171,7 +220,6 @@ impl VariableSpec {
     }
 }
 
-/// `[vehicle]`: sets the lift constraint from the weight to carry.
 /// What `optimize.budget` (and `--budget`) allows.
 pub const BUDGET_RULE: &str = "an integer >= 1 (simulations)";
 /// What `optimize.seed` (and `--seed`) allows.
@@ -187,11 +235,14 @@ pub const INTEGER_RULES: [(&str, &str); 3] = [
     ("vehicle.wings", WINGS_RULE),
 ];
 
+/// `[vehicle]`: sets the lift constraint from the weight to carry.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 #[non_exhaustive]
 pub struct Vehicle {
+    /// Vehicle mass (kg).
     pub mass_kg: f64,
+    /// Number of wings sharing the weight (default 2).
     #[serde(default = "default_wings")]
     pub wings: u32,
     /// Factor on the weight share of one wing.
@@ -216,6 +267,18 @@ fn default_lift_margin() -> f64 {
 pub const GRAVITY_M_S2: f64 = 9.81;
 
 impl Vehicle {
+    /// A vehicle of `mass_kg` on two wings, no lift margin and no battery
+    /// (the problem file's defaults); set the other fields after.
+    pub fn new(mass_kg: f64) -> Vehicle {
+        Vehicle {
+            mass_kg,
+            wings: default_wings(),
+            lift_margin: default_lift_margin(),
+            battery_wh: None,
+            drivetrain_efficiency: None,
+        }
+    }
+
     /// Mean lift one wing must produce: margin · m · g / wings.
     pub fn min_lift_n(&self) -> f64 {
         self.lift_margin * self.mass_kg * GRAVITY_M_S2 / f64::from(self.wings)

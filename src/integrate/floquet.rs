@@ -29,6 +29,7 @@ pub struct Stability {
     /// The (u, u̇) share of the in-plane eigenvector, and how the pair was
     /// identified.
     pub in_plane_share: f64,
+    /// How the in-plane pair was identified (in words).
     #[serde(skip_deserializing, default = "rule")]
     pub in_plane_rule: &'static str,
     /// All multipliers as (re, im), by decreasing modulus.
@@ -54,16 +55,41 @@ impl Default for Stability {
     }
 }
 
+/// The stability of an orbit in a word ([`Stability::verdict`]); its
+/// `Display` is "stable", "UNSTABLE" or "UNKNOWN".
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, serde::Deserialize)]
+pub enum StabilityVerdict {
+    /// Every multiplier (in-plane pair excluded) inside the unit circle.
+    #[serde(rename = "stable")]
+    Stable,
+    /// A multiplier on or outside the unit circle.
+    #[serde(rename = "UNSTABLE")]
+    Unstable,
+    /// No multipliers could be computed (no monodromy, or one that could
+    /// not be decomposed).
+    #[serde(rename = "UNKNOWN")]
+    Unknown,
+}
+
+impl std::fmt::Display for StabilityVerdict {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(match self {
+            StabilityVerdict::Stable => "stable",
+            StabilityVerdict::Unstable => "UNSTABLE",
+            StabilityVerdict::Unknown => "UNKNOWN",
+        })
+    }
+}
+
 impl Stability {
-    /// The verdict in a word: "stable", "UNSTABLE", or "UNKNOWN" when no
-    /// multipliers could be computed (no monodromy, or one that could not
-    /// be decomposed; `stable` is then false, so `require_stable` rejects
-    /// the design).
-    pub fn verdict(&self) -> &'static str {
+    /// The verdict: stable, unstable, or unknown when no multipliers could
+    /// be computed (`stable` is then false, so `require_stable` rejects the
+    /// design).
+    pub fn verdict(&self) -> StabilityVerdict {
         match (self.stable, self.multipliers.is_empty()) {
-            (true, _) => "stable",
-            (false, false) => "UNSTABLE",
-            (false, true) => "UNKNOWN",
+            (true, _) => StabilityVerdict::Stable,
+            (false, false) => StabilityVerdict::Unstable,
+            (false, true) => StabilityVerdict::Unknown,
         }
     }
 }

@@ -35,6 +35,7 @@ pub struct Stats {
 #[derive(Clone, Debug, Default, PartialEq, Serialize)]
 #[non_exhaustive]
 pub struct TimeSeries {
+    /// Time from the start of the cycle (s).
     pub t_s: Vec<f64>,
     /// Driver angle φ (rad).
     pub phi: Vec<f64>,
@@ -48,17 +49,24 @@ pub struct TimeSeries {
     pub tip_bending: Vec<f64>,
     /// In-plane tip displacement u (m).
     pub u_m: Vec<f64>,
-    /// Lift L(t) and its parts (N).
+    /// Lift L(t) (N).
     pub lift_n: Vec<f64>,
+    /// Its translational circulatory part (N).
     pub lift_translational_n: Vec<f64>,
+    /// Its rotational circulatory part (N).
     pub lift_rotational_n: Vec<f64>,
+    /// Its translation–rotation coupling part (N).
     pub lift_coupling_n: Vec<f64>,
+    /// Its added-mass part (N).
     pub lift_added_mass_n: Vec<f64>,
     /// Driver power P = Q_φ φ̇ and its energy-flow parts (W):
     /// P = d(kinetic)/dt + d(elastic)/dt + aerodynamic dissipation.
     pub power_w: Vec<f64>,
+    /// d(kinetic energy)/dt (W).
     pub power_inertial_w: Vec<f64>,
+    /// Aerodynamic dissipation −Q_aero·q̇ (W).
     pub power_aero_w: Vec<f64>,
+    /// d(elastic energy)/dt (W).
     pub power_elastic_w: Vec<f64>,
     /// Driver torque Q_φ (N·m), with P = Q_φ φ̇.
     pub driver_torque_nm: Vec<f64>,

@@ -14,7 +14,9 @@ pub(crate) mod tests {
                 Record {
                     x: vec![t, 1.0 - t, 0.5],
                     outcome: if i == 4 {
-                        Err("Newton-Raphson failed at cycle 3, step 17".to_string())
+                        Err(crate::optimize::Failure::Problem(
+                            "Newton-Raphson failed at cycle 3, step 17".to_string(),
+                        ))
                     } else {
                         Ok(Evaluation {
                             objective: 0.2 + 0.1 * t + 0.05 * (i % 3) as f64,

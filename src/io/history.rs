@@ -6,7 +6,7 @@ use std::sync::Mutex;
 
 use super::output::{write_csv_atomic, OutputError};
 use crate::design::WingDesign;
-use crate::optimize::Evaluation;
+use crate::optimize::{Evaluation, Failure};
 use crate::optimize::OptResult;
 
 /// The header of `history.csv` for `design`.
@@ -40,7 +40,7 @@ pub fn history_row(
     design: &WingDesign,
     index: usize,
     x: &[f64],
-    outcome: &Result<Evaluation, String>,
+    outcome: &Result<Evaluation, Failure>,
 ) -> Vec<String> {
     let cell = |v: Option<f64>| v.map_or_else(String::new, |v| v.to_string());
     let mut row = vec![index.to_string()];
@@ -60,7 +60,7 @@ pub fn history_row(
             .map(|k| cell(eval.and_then(|e| e.constraints.get(k).copied()))),
     );
     row.push(eval.is_some_and(Evaluation::is_feasible).to_string());
-    row.push(outcome.as_ref().err().cloned().unwrap_or_default());
+    row.push(outcome.as_ref().err().map(Failure::to_string).unwrap_or_default());
     row
 }
 
@@ -100,7 +100,7 @@ impl<'a> HistoryLog<'a> {
     pub fn append(
         &self,
         x: &[f64],
-        outcome: &Result<Evaluation, String>,
+        outcome: &Result<Evaluation, Failure>,
     ) -> Result<(), OutputError> {
         let mut guard = self.inner.lock().unwrap_or_else(|p| p.into_inner());
         let (w, n) = &mut *guard;

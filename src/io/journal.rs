@@ -24,7 +24,7 @@ use serde_json::Value;
 use super::output::{to_json, write_text, OutputError, VERSION};
 use super::sweep_merge::first_difference;
 use crate::design::WingDesign;
-use crate::optimize::{Evaluation, Record};
+use crate::optimize::{Evaluation, Failure, Record};
 use crate::simulate::SimResult;
 
 /// The stamp's file name.
@@ -137,7 +137,7 @@ struct Line {
     /// Bits of the objective and constraints; absent for a failure.
     objective: Option<u64>,
     constraints: Vec<u64>,
-    failure: Option<String>,
+    failure: Option<Failure>,
     /// The simulation result (without its final cycle) as TOML.
     result: Option<String>,
     /// A result was there but could not be encoded: not replayed (the
@@ -146,7 +146,7 @@ struct Line {
     lost: bool,
 }
 
-type Recorded = (Result<Evaluation, String>, Option<SimResult>);
+type Recorded = (Result<Evaluation, Failure>, Option<SimResult>);
 
 fn bits(v: &[f64]) -> Vec<u64> {
     v.iter().map(|v| v.to_bits()).collect()
@@ -253,7 +253,7 @@ impl Journal {
         &self,
         run: &str,
         design: &WingDesign,
-    ) -> Vec<(Vec<f64>, Result<Evaluation, String>)> {
+    ) -> Vec<(Vec<f64>, Result<Evaluation, Failure>)> {
         self.recorded
             .iter()
             .filter(|((r, _), _)| r == run)
@@ -354,7 +354,9 @@ mod tests {
         };
         let failed = Record {
             x: vec![0.5, 0.5, 0.5],
-            outcome: Err("Newton-Raphson failed, \"badly\"".to_string()),
+            outcome: Err(Failure::Problem(
+                "Newton-Raphson failed, \"badly\"".to_string(),
+            )),
         };
         let j = Journal::open(&dir, false).unwrap();
         j.append("a", &ok, Some(&sim)).unwrap();
@@ -390,7 +392,7 @@ mod tests {
     fn lost_results_are_not_replayed() {
         let rec = Record {
             x: vec![0.5],
-            outcome: Err("failed".to_string()),
+            outcome: Err(Failure::Problem("failed".to_string())),
         };
         let mut line = Line::new("", &rec, None);
         assert!(!line.lost);

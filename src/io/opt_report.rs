@@ -16,7 +16,7 @@ use super::ProblemFile;
 use crate::design::{
     BetterStep, Constraint, OnBound, PowerMeasure, RunChoice, Sensitivity, WingDesign,
 };
-use crate::optimize::Evaluation;
+use crate::optimize::{Evaluation, Failure};
 use crate::optimize::{Method, OptResult, StopReason};
 use crate::simulate::SimResult;
 
@@ -36,7 +36,7 @@ pub struct PointReport {
     /// Largest normalised violation max(0, −g) (absent when the simulation failed).
     pub violation: Option<f64>,
     pub feasible: bool,
-    pub failure: Option<String>,
+    pub failure: Option<Failure>,
     /// The simulation's cycle means at this point.
     pub result: Option<SimResult>,
 }

@@ -212,7 +212,7 @@ mod tests {
         let mut none = sample_run();
         none.history
             .iter_mut()
-            .for_each(|r| r.outcome = Err("x".into()));
+            .for_each(|r| r.outcome = Err(crate::optimize::Failure::Panicked));
         none.best = None;
         write_convergence_png(&dir.join("empty.png"), &none).unwrap();
         std::fs::remove_dir_all(&dir).unwrap();

@@ -134,6 +134,7 @@ pub enum ProblemError {
 pub struct Override {
     /// Dotted key, split: `["wing", "span_m"]`.
     pub key: Vec<String>,
+    /// The value, parsed as TOML (a bare word is a string).
     pub value: Value,
     /// The argument as given.
     pub text: String,

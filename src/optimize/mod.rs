@@ -16,6 +16,7 @@
 
 mod argmin_bridge;
 pub mod cec2006;
+pub mod failure;
 pub mod global;
 pub mod hybrid;
 pub mod nelder_mead;
@@ -28,6 +29,7 @@ pub mod settings;
 pub mod surrogate;
 pub mod test_problems;
 
+pub use failure::Failure;
 pub use global::GlobalSolver;
 pub use hybrid::HybridSolver;
 pub use nelder_mead::NelderMeadSolver;
@@ -48,6 +50,19 @@ pub fn solver_for(settings: &Settings) -> Box<dyn Solver> {
         Method::Hybrid => Box::new(HybridSolver),
         Method::Global => Box::new(GlobalSolver),
     }
+}
+
+/// [`optimize`] with an observer that can stop the run: it is called once
+/// per finished evaluation (from the thread that made it), and when it
+/// returns `ControlFlow::Break` no new point is started, the evaluations in
+/// flight finish, and the result reports [`StopReason::Interrupted`] with
+/// every finished evaluation.
+pub fn optimize_until<P: ConstrainedProblem + ?Sized>(
+    problem: &P,
+    settings: &Settings,
+    observer: &(dyn Fn(&Record) -> ControlFlow<()> + Sync),
+) -> Result<OptResult, OptError> {
+    Runner::new(problem, settings)?.observe(observer).run()
 }
 
 /// Optimises `problem` with `settings` (the convenience entry; see

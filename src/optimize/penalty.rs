@@ -12,6 +12,7 @@
 //! non-NaN numbers (infinite costs hang argmin's Nelder–Mead, NaN makes it
 //! error out; argmin issues #600/#601).
 
+use super::failure::Failure;
 use super::problem::Evaluation;
 
 /// Cost of a failed evaluation (above every capped cost).
@@ -32,7 +33,7 @@ impl Penalty {
     }
 
     /// φ_μ of an outcome (finite, see module docs).
-    pub fn cost(&self, outcome: &Result<Evaluation, String>) -> f64 {
+    pub fn cost(&self, outcome: &Result<Evaluation, Failure>) -> f64 {
         match outcome {
             Ok(e) => {
                 let c = -e.objective + self.mu * Self::l1_violation(e);

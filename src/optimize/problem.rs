@@ -10,6 +10,8 @@
 
 use std::fmt::Display;
 
+use super::failure::Failure;
+
 /// Objective and constraint values at one point.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Evaluation {
@@ -49,12 +51,12 @@ pub trait ConstrainedProblem: Sync {
 }
 
 /// The object-safe view the runner keeps of any [`ConstrainedProblem`]:
-/// the same calls, with the error turned into its text.
+/// the same calls, with the error turned into a [`Failure`].
 pub(crate) trait DynProblem: Sync {
     fn dimension(&self) -> usize;
     fn bounds(&self) -> (Vec<f64>, Vec<f64>);
     fn num_constraints(&self) -> usize;
-    fn evaluate(&self, x: &[f64]) -> Result<Evaluation, String>;
+    fn evaluate(&self, x: &[f64]) -> Result<Evaluation, Failure>;
 }
 
 /// Wraps a (possibly unsized) problem as a [`DynProblem`].
@@ -70,7 +72,9 @@ impl<P: ConstrainedProblem + ?Sized> DynProblem for Erased<'_, P> {
     fn num_constraints(&self) -> usize {
         self.0.num_constraints()
     }
-    fn evaluate(&self, x: &[f64]) -> Result<Evaluation, String> {
-        self.0.evaluate(x).map_err(|e| e.to_string())
+    fn evaluate(&self, x: &[f64]) -> Result<Evaluation, Failure> {
+        self.0
+            .evaluate(x)
+            .map_err(|e| Failure::Problem(e.to_string()))
     }
 }

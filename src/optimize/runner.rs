@@ -40,6 +40,7 @@ use std::sync::{Condvar, Mutex, MutexGuard};
 
 use rayon::prelude::*;
 
+use super::failure::Failure;
 use super::problem::{ConstrainedProblem, DynProblem, Erased, Evaluation};
 use super::select::argmin;
 use super::settings::{Bounds, Method, OptError, Settings, StopReason};
@@ -50,7 +51,7 @@ pub struct Record {
     /// The point (inside the box).
     pub x: Vec<f64>,
     /// Its evaluation, or why it failed (a failure counts as infeasible).
-    pub outcome: Result<Evaluation, String>,
+    pub outcome: Result<Evaluation, Failure>,
 }
 
 impl Record {
@@ -62,6 +63,7 @@ impl Record {
         }
     }
 
+    /// True when the evaluation succeeded and every constraint holds.
     pub fn is_feasible(&self) -> bool {
         matches!(&self.outcome, Ok(e) if e.is_feasible())
     }
@@ -76,9 +78,11 @@ impl Record {
 #[derive(Clone, Debug)]
 #[non_exhaustive]
 pub struct OptResult {
+    /// The method that ran.
     pub method: Method,
     /// Number of real evaluations (= `history.len()`).
     pub evaluations: usize,
+    /// Why the run stopped.
     pub stop_reason: StopReason,
     /// Index in `history` of the best feasible point (largest objective).
     pub best: Option<usize>,
@@ -90,6 +94,7 @@ pub struct OptResult {
     /// The distinct feasible local optima found, best first (the first is
     /// `best`), de-duplicated as `alternatives()` describes.
     pub alternatives: Vec<Alternative>,
+    /// Every evaluation, in the order made.
     pub history: Vec<Record>,
     /// Evaluations of `history` taken from `Runner::replay` records
     /// instead of being computed.
@@ -137,6 +142,7 @@ impl OptResult {
 pub struct Alternative {
     /// Index in the history.
     pub index: usize,
+    /// Its objective.
     pub objective: f64,
     /// Relative margin to the best, (f_best − f) / |f_best| (0 for the best).
     pub margin: f64,
@@ -273,7 +279,7 @@ pub struct Runner<'a> {
     settings: Settings,
     observers: Vec<Observer<'a>>,
     /// Recorded outcomes by point ([`Runner::replay`]).
-    recorded: HashMap<Key, Result<Evaluation, String>>,
+    recorded: HashMap<Key, Result<Evaluation, Failure>>,
     stopped: AtomicBool,
     state: Mutex<State>,
     done: Condvar,
@@ -316,7 +322,7 @@ impl<'a> Runner<'a> {
     /// a point among them is not evaluated again, its recorded outcome is
     /// used (and observed) when the run reserves it. Points are taken as
     /// given (not projected): record the `x` of the history.
-    pub fn replay(mut self, recorded: Vec<(Vec<f64>, Result<Evaluation, String>)>) -> Self {
+    pub fn replay(mut self, recorded: Vec<(Vec<f64>, Result<Evaluation, Failure>)>) -> Self {
         self.recorded
             .extend(recorded.into_iter().map(|(x, o)| (key(&x), o)));
         self
@@ -488,21 +494,21 @@ impl<'a> Runner<'a> {
     }
 
     /// Calls the problem, turning panics and malformed values into failures.
-    fn evaluate_raw(&self, x: &[f64]) -> Result<Evaluation, String> {
+    fn evaluate_raw(&self, x: &[f64]) -> Result<Evaluation, Failure> {
         let m = self.problem.num_constraints();
         let out = catch_unwind(AssertUnwindSafe(|| self.problem.evaluate(x)))
-            .unwrap_or_else(|_| Err("evaluation panicked".to_string()))?;
+            .unwrap_or(Err(Failure::Panicked))?;
         if !out.objective.is_finite() {
-            return Err(format!("non-finite objective {}", out.objective));
+            return Err(Failure::NonFiniteObjective(out.objective));
         }
         if out.constraints.len() != m {
-            return Err(format!(
-                "{} constraint values returned, expected {m}",
-                out.constraints.len()
-            ));
+            return Err(Failure::ConstraintCount {
+                got: out.constraints.len(),
+                expected: m,
+            });
         }
-        if let Some(g) = out.constraints.iter().find(|g| !g.is_finite()) {
-            return Err(format!("non-finite constraint value {g}"));
+        if let Some(&g) = out.constraints.iter().find(|g| !g.is_finite()) {
+            return Err(Failure::NonFiniteConstraint(g));
         }
         Ok(out)
     }

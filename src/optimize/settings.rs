@@ -9,11 +9,10 @@ use thiserror::Error;
 use super::problem::DynProblem;
 
 /// The optimisation method: the one list of names, used by the problem
-/// file (`optimize.method`, serde), the command line (`--method`, clap) and
-/// the JSON output.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize, clap::ValueEnum)]
+/// file (`optimize.method`, serde), the command line (`--method`, parsed by
+/// [`FromStr`]) and the JSON output.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
-#[value(rename_all = "kebab-case")]
 pub enum Method {
     /// argmin's Nelder–Mead simplex on an exact-penalty merit, with restarts.
     NelderMead,
@@ -124,6 +123,77 @@ impl Default for Settings {
     }
 }
 
+/// A builder over the defaults: the options every method reads, then the
+/// ones only some methods read, each named for its method.
+///
+/// ```
+/// use flapopt::{Method, Settings};
+/// let s = Settings::new(Method::Pso).budget(40).seed(3).pso_swarm_size(12);
+/// assert_eq!((s.budget, s.seed, s.swarm_size), (40, 3, Some(12)));
+/// ```
+impl Settings {
+    /// The defaults with `method`.
+    pub fn new(method: Method) -> Settings {
+        Settings {
+            method,
+            ..Settings::default()
+        }
+    }
+
+    /// Every method: the evaluation budget ([`Settings::budget`]).
+    pub fn budget(mut self, budget: usize) -> Settings {
+        self.budget = budget;
+        self
+    }
+
+    /// Every method: the seed of the random choices ([`Settings::seed`]).
+    pub fn seed(mut self, seed: u64) -> Settings {
+        self.seed = seed;
+        self
+    }
+
+    /// Nelder–Mead and the surrogate: the relative tolerance
+    /// ([`Settings::tol`]).
+    pub fn tol(mut self, tol: f64) -> Settings {
+        self.tol = tol;
+        self
+    }
+
+    /// Every method: the start point ([`Settings::start`]).
+    pub fn start(mut self, start: Vec<f64>) -> Settings {
+        self.start = Some(start);
+        self
+    }
+
+    /// Nelder–Mead and the surrogate: the initial step
+    /// ([`Settings::initial_radius`]).
+    pub fn initial_radius(mut self, radius: f64) -> Settings {
+        self.initial_radius = Some(radius);
+        self
+    }
+
+    /// PSO (and the PSO phase of hybrid): the swarm size
+    /// ([`Settings::swarm_size`]).
+    pub fn pso_swarm_size(mut self, n: usize) -> Settings {
+        self.swarm_size = Some(n);
+        self
+    }
+
+    /// Hybrid: the share of the budget spent on PSO
+    /// ([`Settings::hybrid_share`]).
+    pub fn hybrid_share(mut self, share: f64) -> Settings {
+        self.hybrid_share = share;
+        self
+    }
+
+    /// Nelder–Mead and PSO: the exact-penalty weight μ
+    /// ([`Settings::penalty`]).
+    pub fn penalty(mut self, mu: f64) -> Settings {
+        self.penalty = mu;
+        self
+    }
+}
+
 /// Why a run stopped.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
@@ -145,6 +215,7 @@ pub enum StopReason {
 }
 
 impl StopReason {
+    /// The kebab-case name used in the outputs.
     pub fn name(self) -> &'static str {
         match self {
             StopReason::Budget => "budget",
@@ -168,35 +239,64 @@ impl fmt::Display for StopReason {
 #[derive(Debug, Error, Clone, PartialEq)]
 #[non_exhaustive]
 pub enum OptError {
+    /// A method name that is none of [`Method::ALL`].
     #[error("unknown method \"{name}\"; valid methods are {valid}")]
-    UnknownMethod { name: String, valid: String },
+    UnknownMethod {
+        /// The name given.
+        name: String,
+        /// The valid names, quoted.
+        valid: String,
+    },
+    /// `budget` is 0.
     #[error("the evaluation budget must be at least 1")]
     ZeroBudget,
+    /// The problem has no variables.
     #[error("problem has dimension 0")]
     ZeroDimension,
+    /// The bounds' lengths differ from the dimension.
     #[error("bounds have lengths {lower} and {upper}, expected {expected}")]
     BoundsLength {
+        /// The dimension.
         expected: usize,
+        /// Length of the lower bounds.
         lower: usize,
+        /// Length of the upper bounds.
         upper: usize,
     },
+    /// A variable's bounds are not finite with lower < upper.
     #[error("bounds of variable {index} are invalid: lower {lower}, upper {upper} (need finite lower < upper)")]
     InvalidBounds {
+        /// The variable (0-based).
         index: usize,
+        /// Its lower bound.
         lower: f64,
+        /// Its upper bound.
         upper: f64,
     },
+    /// The start point's length differs from the dimension.
     #[error("start point has length {got}, expected {expected}")]
-    StartLength { expected: usize, got: usize },
+    StartLength {
+        /// The dimension.
+        expected: usize,
+        /// The start point's length.
+        got: usize,
+    },
+    /// A start component outside its bounds.
     #[error("start point component {index} = {value} lies outside [{lower}, {upper}]")]
     StartOutOfBounds {
+        /// The component (0-based).
         index: usize,
+        /// Its value.
         value: f64,
+        /// Its lower bound.
         lower: f64,
+        /// Its upper bound.
         upper: f64,
     },
+    /// A setting out of its range (the message names it).
     #[error("invalid setting: {0}")]
     InvalidSetting(String),
+    /// A solver failed internally.
     #[error("internal solver error: {0}")]
     Solver(String),
 }

@@ -15,7 +15,7 @@ use crate::params::{Acceleration, ParamError, Params};
 use crate::physics::model::Model;
 use crate::physics::{DofVec, NDOF};
 
-pub use crate::integrate::floquet::Stability;
+pub use crate::integrate::floquet::{Stability, StabilityVerdict};
 pub use crate::integrate::record::{Stats, TimeSeries};
 
 /// How the periodic state was found: the solver and the final cycle-start
@@ -29,18 +29,19 @@ pub struct Status {
     pub requested: Acceleration,
     /// ‖X(T) − X(0)‖∞ of the final cycle.
     pub periodic_residual: f64,
+    /// Its tolerance, `numerics.periodic_tol`.
     pub periodic_tol: f64,
     /// `periodic_residual <= periodic_tol`.
     pub converged: bool,
     /// Whether the search started from a given state ([`simulate_from`]).
     pub warm_start: bool,
     /// Why the requested solver gave no periodic state, when `solver` is a
-    /// fallback from rest ([`simulate_model_from`]).
+    /// fallback from rest (`simulate_model_from`).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub fallback_from: Option<String>,
     /// The steps per cycle requested, when the result was marched with more
     /// (`stats.steps_per_cycle`): after a failed step, or a "runs away"
-    /// verdict at the fewer ([`simulate_model_from`]).
+    /// verdict at the fewer (`simulate_model_from`).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub refined_from: Option<usize>,
 }
@@ -49,7 +50,9 @@ pub struct Status {
 /// (rad, m) at t = 0: what a warm start ([`simulate_from`]) begins from.
 #[derive(Clone, Debug, Default, PartialEq, Serialize, serde::Deserialize)]
 pub struct PeriodicState {
+    /// Coordinates w (rad, m).
     pub w: [f64; NDOF],
+    /// Their rates ẇ (rad/s, m/s).
     pub wd: [f64; NDOF],
 }
 
@@ -57,9 +60,13 @@ pub struct PeriodicState {
 #[derive(Clone, Debug, PartialEq, Serialize, serde::Deserialize)]
 #[non_exhaustive]
 pub struct Amplitudes {
+    /// Wing flapping angle φ_w.
     pub phi_w: f64,
+    /// Wing-root pitch α.
     pub alpha: f64,
+    /// Tip twist η(R).
     pub tip_twist: f64,
+    /// Tip bending ζ(R).
     pub tip_bending: f64,
 }
 
@@ -67,6 +74,7 @@ pub struct Amplitudes {
 #[derive(Clone, Debug, PartialEq, Serialize, serde::Deserialize)]
 #[non_exhaustive]
 pub struct SimResult {
+    /// Mean lift L̄ over the final cycle (N).
     pub mean_lift_n: f64,
     /// Net mean driver power P̄ (negative work recovered).
     pub mean_power_w: f64,
@@ -78,27 +86,32 @@ pub struct SimResult {
     pub lift_per_power_n_per_w: f64,
     /// `status.converged` (kept for callers of the flat field).
     pub converged: bool,
+    /// How the periodic state was found.
     pub status: Status,
     /// Floquet multipliers of the periodic orbit and the verdict.
     pub stability: Stability,
     /// The periodic cycle-start state (for warm starts of neighbours).
     pub periodic_state: PeriodicState,
+    /// Cycles integrated (including the final, recorded one).
     pub cycles: usize,
+    /// Half peak-to-peak amplitudes of the final cycle (degrees).
     pub amplitude_deg: Amplitudes,
     /// Phase lag of φ_w behind φ, first harmonic (degrees).
     pub phase_lag_deg: f64,
+    /// Work counters.
     pub stats: Stats,
     /// The self-checks this result failed (`simulate::checks`); empty unless
     /// `numerics.allow_suspect` let a failing result through.
     #[serde(deserialize_with = "checks::read_violations")]
     pub suspect: Vec<Violation>,
+    /// Time histories of the final (periodic) cycle.
     #[serde(skip)]
     pub final_cycle: TimeSeries,
 }
 
 /// Where in the run a step failed: the cycle, the step within it and the
 /// steps per cycle of the attempt (the last of the retries,
-/// [`simulate_model`]).
+/// `simulate_model`).
 #[derive(Clone, Debug, PartialEq)]
 pub struct Place {
     /// Cycle (1-based, counted from the start of the search).
@@ -130,45 +143,63 @@ impl std::fmt::Display for Place {
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
 #[non_exhaustive]
 pub enum SimError {
+    /// A parameter out of its range.
     #[error("invalid parameter: {0}")]
     Param(#[from] ParamError),
+    /// The state turned non-finite.
     #[error("simulation diverged: non-finite values at {at}, {what}")]
     NonFinite {
+        /// Where.
         at: Place,
         /// `first in coordinate NAME`, or `singular step matrix`.
         what: String,
     },
+    /// A Newmark step's Newton–Raphson iteration did not converge.
     #[error("Newton-Raphson failed at {at}: scaled correction {residual:.3e} after {iterations} iterations, largest in coordinate {coordinate}")]
     NewtonFailed {
+        /// Where.
         at: Place,
+        /// Newton iterations made.
         iterations: usize,
+        /// The last scaled correction.
         residual: f64,
         /// The coordinate with the largest correction (`phi_w`, `alpha`,
         /// `eta1`, `eta2`, `u`, `zeta1`, `zeta2`).
         coordinate: &'static str,
     },
+    /// One solver found no periodic state within `numerics.max_cycles`.
     #[error("no periodic state within {cycles} cycles at {steps_per_cycle} steps per cycle (cycle-start mismatch {residual:.3e}, tolerance {tol:.1e})")]
     NotPeriodic {
+        /// Cycles integrated.
         cycles: usize,
+        /// Steps per cycle.
         steps_per_cycle: usize,
+        /// The smallest cycle-start mismatch reached.
         residual: f64,
+        /// Its tolerance.
         tol: f64,
     },
     /// No solver reached a periodic state: the requested one, then Anderson
-    /// mixing and plain marching from rest ([`simulate_model_from`]); the
+    /// mixing and plain marching from rest (`simulate_model_from`); the
     /// verdict says what plain marching from rest does instead.
     #[error("no periodic state: {requested}: {first}; {}; {verdict}", fallbacks(tried))]
     NoPeriodicState {
+        /// The solver requested.
         requested: &'static str,
+        /// Its error.
         first: Box<SimError>,
         /// Each fallback solver and its error.
         tried: Vec<(&'static str, SimError)>,
+        /// What marching from rest does instead.
         verdict: Verdict,
     },
     /// The result failed a self-check (`simulate::checks`); set
     /// `numerics.allow_suspect = true` to get it flagged `suspect` instead.
     #[error("result rejected: {}", join(failed))]
-    Invariant { failed: Vec<Violation> },
+    Invariant {
+        /// The failed checks.
+        failed: Vec<Violation>,
+    },
 }
 
 /// What plain marching from rest does where no solver finds a periodic
@@ -177,11 +208,19 @@ pub enum SimError {
 pub enum Verdict {
     /// It marches but does not settle: the smallest cycle-start mismatch
     /// stayed `residual` over `cycles` cycles.
-    DoesNotSettle { cycles: usize, residual: f64 },
+    DoesNotSettle {
+        /// Cycles marched.
+        cycles: usize,
+        /// The smallest cycle-start mismatch.
+        residual: f64,
+    },
     /// Its Newmark steps fail as well (Newton diverges from every start
     /// tried), at `steps_per_cycle` steps per cycle (after the refinements of
-    /// [`simulate_model_from`]): the motion from rest runs away.
-    RunsAway { steps_per_cycle: usize },
+    /// `simulate_model_from`): the motion from rest runs away.
+    RunsAway {
+        /// Steps per cycle of the last attempt.
+        steps_per_cycle: usize,
+    },
 }
 
 impl std::fmt::Display for Verdict {
