@@ -100,9 +100,10 @@ mod error;
 
 pub use design::{
     Constraint, DesignError, DesignVariable, EvalError, Objective, OptimizeSpec, PowerMeasure,
-    Scale, VariableSpec, Vehicle, WingDesign,
+    RunChoice, Scale, VariableSpec, Vehicle, WingDesign,
 };
 pub use error::Error;
+pub use io::problem::{DEFAULT_ORIGIN, HAWKMOTH_BENCHMARK};
 pub use io::{parse_overrides, Override, ProblemError, ProblemFile};
 pub use optimize::{
     optimize, optimize_until, Alternative, ConstrainedProblem, Evaluation, Failure, Method,

@@ -281,20 +281,7 @@ fn run_seeds(
 
 /// The optimizer settings of `choice`, starting at the design's start point.
 pub(super) fn settings(design: &WingDesign, choice: &RunChoice) -> Result<Settings, CliError> {
-    let mut settings = Settings {
-        start: design.start(),
-        ..Settings::default()
-    };
-    if let Some(m) = choice.method {
-        settings.method = m;
-    }
-    if let Some(b) = choice.budget {
-        settings.budget = b;
-    }
-    if let Some(s) = choice.seed {
-        settings.seed = s;
-    }
-    Ok(settings)
+    Ok(choice.settings(design))
 }
 
 /// Run the optimizer of `settings` on the design problem (in the current

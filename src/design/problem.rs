@@ -11,7 +11,7 @@ use std::sync::Mutex;
 use serde::Serialize;
 
 use super::spec::{DesignVariable, OptimizeSpec, PowerMeasure, VariableSpec, Vehicle};
-use crate::optimize::{ConstrainedProblem, Evaluation, Method};
+use crate::optimize::{ConstrainedProblem, Evaluation, Method, Settings};
 use crate::params::{Params, ThoraxModel};
 use crate::simulate::{simulate, SimError, SimResult, TimeSeries};
 
@@ -190,10 +190,30 @@ pub struct RunChoice {
     pub method: Option<Method>,
     /// Simulation budget ≥ 1; `None` for the optimizer's default.
     pub budget: Option<usize>,
+    /// Seed of the stochastic optimizers; `None` for the default.
     pub seed: Option<u64>,
 }
 
 impl RunChoice {
+    /// The run settings of `design` with these choices: the optimizer's
+    /// defaults, started from the variables' `start` values.
+    pub fn settings(&self, design: &WingDesign) -> Settings {
+        let mut settings = Settings {
+            start: design.start(),
+            ..Settings::default()
+        };
+        if let Some(m) = self.method {
+            settings.method = m;
+        }
+        if let Some(b) = self.budget {
+            settings.budget = b;
+        }
+        if let Some(s) = self.seed {
+            settings.seed = s;
+        }
+        settings
+    }
+
     /// `cli` values win over the file's; checks the budget.
     pub fn resolve(spec: Option<&OptimizeSpec>, cli: &RunChoice) -> Result<RunChoice, DesignError> {
         let method = cli.method.or(spec.and_then(|s| s.method));
