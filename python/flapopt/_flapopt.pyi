@@ -120,6 +120,10 @@ class SimResult:
     def cycles(self) -> int:
         """Cycles integrated (including the final one)."""
     @property
+    def elapsed_s(self) -> float:
+        """Wall time of the Rust simulation alone (s), without the binding's
+        own work; NaN for the results of an optimisation."""
+    @property
     def verdict(self) -> str:
         """Orbit stability: ``"stable"``, ``"UNSTABLE"`` or ``"UNKNOWN"``."""
     @property

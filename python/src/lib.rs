@@ -4,14 +4,16 @@
 //!
 //! Everything slow runs with the interpreter detached (other Python threads
 //! keep running); optimizer batches and sweep points run on flapopt's rayon
-//! threads. Ctrl-C is noticed while waiting: no new evaluation starts, the
-//! ones in flight finish, then `KeyboardInterrupt` is raised.
+//! threads. Ctrl-C during an optimisation or sweep is noticed while
+//! waiting: no new evaluation starts, the ones in flight finish, then
+//! `KeyboardInterrupt` is raised; during one simulation, when it returns.
 
 use std::ops::ControlFlow;
 use std::path::PathBuf;
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
+use std::sync::mpsc::{self, RecvTimeoutError};
 use std::sync::Mutex;
-use std::time::Duration;
+use std::time::{Duration, Instant};
 
 use flapopt::{
     optimize_until, parse_overrides, DesignVariable, Method, OptResult, ProblemFile, Record,
@@ -105,26 +107,29 @@ fn interruptible<T: Send>(
     work: impl FnOnce() -> T + Send,
 ) -> (T, Option<PyErr>) {
     py.detach(|| {
-        let waiting = std::thread::current();
         std::thread::scope(|s| {
+            let (done, finished) = mpsc::channel();
             let worker = s.spawn(move || {
-                let out = work();
-                waiting.unpark();
-                out
+                // The receiver outlives the worker: the send cannot fail.
+                let _ = done.send(work());
             });
             let mut signal = None;
-            while !worker.is_finished() {
-                std::thread::park_timeout(Duration::from_millis(50));
-                if signal.is_none() {
-                    if let Err(e) = Python::attach(|py| py.check_signals()) {
-                        stop.store(true, Ordering::SeqCst);
-                        signal = Some(e);
+            let out = loop {
+                match finished.recv_timeout(Duration::from_millis(50)) {
+                    Ok(out) => break out,
+                    Err(RecvTimeoutError::Timeout) if signal.is_none() => {
+                        if let Err(e) = Python::attach(|py| py.check_signals()) {
+                            stop.store(true, Ordering::SeqCst);
+                            signal = Some(e);
+                        }
+                    }
+                    Err(RecvTimeoutError::Timeout) => {}
+                    // The worker panicked: join it to pass its panic on.
+                    Err(RecvTimeoutError::Disconnected) => {
+                        std::panic::resume_unwind(worker.join().expect_err("it panicked"))
                     }
                 }
-            }
-            let out = worker
-                .join()
-                .unwrap_or_else(|panic| std::panic::resume_unwind(panic));
+            };
             (out, signal)
         })
     })
@@ -198,12 +203,16 @@ impl Problem {
     /// Simulate to the periodic steady state (`flapopt simulate`).
     fn simulate(&self, py: Python<'_>) -> PyResult<PySimResult> {
         let params = self.file.params.clone();
-        let stop = AtomicBool::new(false);
-        let (out, signal) = interruptible(py, &stop, || flapopt::simulate(&params));
-        if let Some(e) = signal {
-            return Err(e);
-        }
-        out.map(PySimResult::from).map_err(sim_error)
+        // One simulation runs on this thread (a hand-off to a watching
+        // thread costs a wake-up on a busy machine); a Ctrl-C during it is
+        // raised when it returns.
+        let out = py.detach(|| {
+            let start = Instant::now();
+            flapopt::simulate(&params).map(|r| (r, start.elapsed().as_secs_f64()))
+        });
+        py.check_signals()?;
+        let (r, elapsed_s) = out.map_err(sim_error)?;
+        Ok(PySimResult { r, elapsed_s })
     }
 
     /// Optimise the springs (`flapopt optimize`); see the stubs.
@@ -466,11 +475,17 @@ fn record_dict<'py>(
 #[pyclass(name = "SimResult", module = "flapopt", frozen)]
 struct PySimResult {
     r: SimResult,
+    /// Wall time of the Rust simulation alone (s); NaN when the result
+    /// comes from an optimisation's memo.
+    elapsed_s: f64,
 }
 
 impl From<SimResult> for PySimResult {
     fn from(r: SimResult) -> Self {
-        PySimResult { r }
+        PySimResult {
+            r,
+            elapsed_s: f64::NAN,
+        }
     }
 }
 
@@ -515,6 +530,12 @@ impl PySimResult {
     #[getter]
     fn cycles(&self) -> usize {
         self.r.cycles
+    }
+    /// Wall time of the Rust simulation alone (s), without the binding's
+    /// own work; NaN for the results of an optimisation.
+    #[getter]
+    fn elapsed_s(&self) -> f64 {
+        self.elapsed_s
     }
     /// "stable", "UNSTABLE" or "UNKNOWN".
     #[getter]
