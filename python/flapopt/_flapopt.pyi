@@ -69,7 +69,8 @@ class Problem:
         Equal seeds give the command line's run.
 
         ``callback(record)`` is called once per finished evaluation, with a
-        dict: ``evaluation`` (0-based count), ``variables`` (design variable
+        dict: ``evaluation`` (how many finished before it, 0-based),
+        ``variables`` (design variable
         → physical value), ``lift_per_power_n_per_w`` (None if it failed),
         ``violation``, ``feasible``, ``failure`` (None or the reason). It
         returns True to stop the run (the evaluations in flight finish;
@@ -168,8 +169,9 @@ class OptResult:
         ``"interrupted"`` or ``"collapsed"``."""
     @property
     def best(self) -> Optional[Dict[str, Any]]:
-        """The best feasible design, or None: a callback record (see
-        ``Problem.optimize``) plus ``result`` (its ``SimResult``)."""
+        """The best feasible design, or None: a dict like a callback record
+        (see ``Problem.optimize``) whose ``evaluation`` is its row in
+        ``history``, plus ``result`` (its ``SimResult``)."""
     @property
     def history(self) -> Dict[str, Any]:
         """Every evaluation in order, as arrays of shape ``(evaluations,)``:

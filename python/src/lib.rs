@@ -378,8 +378,11 @@ impl Problem {
     }
 }
 
-/// The columns of a sweep besides the axes: name and value of a result.
-const SWEPT: [(&str, fn(&SimResult) -> f64); 9] = [
+/// A sweep column: its name and its value in a result.
+type Column = (&'static str, fn(&SimResult) -> f64);
+
+/// The columns of a sweep besides the axes.
+const SWEPT: [Column; 9] = [
     ("mean_lift_n", |r| r.mean_lift_n),
     ("mean_power_w", |r| r.mean_power_w),
     ("mean_positive_power_w", |r| r.mean_positive_power_w),
