@@ -6,7 +6,9 @@ use serde::{Deserialize, Serialize};
 
 /// Why one evaluation failed, as [`Record::outcome`](super::Record) keeps
 /// it. Written and read as its text (`Display`), e.g. in the history files.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+/// Equal when the same failure with the same value (bit for bit; any NaN
+/// equals any NaN, so a replayed history equals the original).
+#[derive(Clone, Debug, Serialize, Deserialize)]
 #[serde(into = "String", from = "String")]
 pub enum Failure {
     /// The problem's own error (for the wing: the simulation diverged or
@@ -25,6 +27,28 @@ pub enum Failure {
         /// The problem's `num_constraints`.
         expected: usize,
     },
+}
+
+impl PartialEq for Failure {
+    fn eq(&self, other: &Failure) -> bool {
+        use Failure::*;
+        match (self, other) {
+            (Problem(a), Problem(b)) => a == b,
+            (Panicked, Panicked) => true,
+            (NonFiniteObjective(a), NonFiniteObjective(b))
+            | (NonFiniteConstraint(a), NonFiniteConstraint(b)) => {
+                a.to_bits() == b.to_bits() || (a.is_nan() && b.is_nan())
+            }
+            (
+                ConstraintCount { got, expected },
+                ConstraintCount {
+                    got: g,
+                    expected: e,
+                },
+            ) => got == g && expected == e,
+            _ => false,
+        }
+    }
 }
 
 const PANICKED: &str = "evaluation panicked";
@@ -92,7 +116,7 @@ mod tests {
         ] {
             assert_eq!(Failure::from(f.to_string()), f);
         }
-        let nan = Failure::from(Failure::NonFiniteObjective(f64::NAN).to_string());
-        assert!(matches!(nan, Failure::NonFiniteObjective(v) if v.is_nan()));
+        let nan = Failure::NonFiniteObjective(f64::NAN);
+        assert_eq!(Failure::from(nan.to_string()), nan);
     }
 }
