@@ -31,6 +31,15 @@ python3 -m venv "$build/test-venv"
 "$build/test-venv/bin/pip" install --quiet --upgrade pip
 "$build/test-venv/bin/pip" install --quiet pytest numpy "$build"/wheels/flapopt-*.whl
 
+# The quick-start example, as a user runs it: with matplotlib where it can be
+# installed (its plots), without it otherwise (the example says so and skips them).
+if "$build/test-venv/bin/pip" install --quiet matplotlib; then
+    echo "quick start: with matplotlib"
+else
+    echo "quick start: matplotlib could not be installed; the example skips its plots"
+fi
+(cd "$build" && "$build/test-venv/bin/python" "$root/examples/python/quickstart.py" --out "$build/quickstart")
+
 # Run from outside the source tree, so `import flapopt` is the installed wheel.
 cd "$build"
 FLAPOPT_BIN="$CARGO_TARGET_DIR/release/flapopt" \
