@@ -5,7 +5,7 @@
 //! --example damping_study`; the vehicle files are read from `problems/`).
 use std::path::Path;
 
-use flapopt::io::ProblemFile;
+use flapopt::problem::ProblemFile;
 
 fn main() {
     let designs = [

@@ -8,7 +8,7 @@
 //! span_rule_study [designs per box]`, default 20).
 use std::path::Path;
 
-use flapopt::io::ProblemFile;
+use flapopt::problem::ProblemFile;
 use flapopt::params::{Params, SpanRule};
 
 const POINTS: [usize; 8] = [4, 5, 6, 7, 8, 10, 12, 16];

@@ -7,7 +7,7 @@
 
 use std::path::Path;
 
-use flapopt::io::ProblemFile;
+use flapopt::problem::ProblemFile;
 use flapopt::params::Params;
 
 fn file(name: &str) -> Params {
