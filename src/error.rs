@@ -23,6 +23,9 @@ pub enum Error {
     /// The design problem could not be set up.
     #[error(transparent)]
     Design(#[from] DesignError),
+    /// No design gradient at the periodic orbit.
+    #[error(transparent)]
+    Gradient(#[from] crate::design::GradientError),
     /// Bad optimizer settings or an internal solver error.
     #[error(transparent)]
     Optimizer(#[from] OptError),

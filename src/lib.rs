@@ -87,8 +87,9 @@ pub mod cli;
 mod error;
 
 pub use design::{
-    Constraint, DesignError, DesignVariable, EvalError, Objective, OptimizeSpec, PowerMeasure,
-    Scale, VariableSpec, Vehicle, WingDesign,
+    simulate_with_gradient, Constraint, DesignError, DesignVariable, EvalError, Gradient,
+    GradientError, Objective, OptimizeSpec, PowerMeasure, Quantities, Scale, VariableSpec, Vehicle,
+    WingDesign,
 };
 pub use error::Error;
 pub use io::{parse_overrides, Override, ProblemError, ProblemFile};

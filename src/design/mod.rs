@@ -2,10 +2,12 @@
 //! [`ConstrainedProblem`](crate::optimize::ConstrainedProblem) that runs it.
 
 pub mod analysis;
+pub mod gradient;
 pub mod problem;
 pub mod spec;
 
 pub use analysis::{BetterStep, OnBound, Sensitivity};
+pub use gradient::{simulate_with_gradient, Gradient, GradientError, Quantities};
 pub use problem::{Constraint, DesignError, DriverPeaks, EvalError, RunChoice, WingDesign};
 pub use spec::{
     DesignVariable, Objective, OptimizeSpec, PowerMeasure, Scale, VariableSpec, Vehicle,

@@ -151,10 +151,20 @@ impl Model {
 
     /// ∂V/∂w: plate strain energy and root springs.
     fn elastic_force(&self, d: &Driver, w: &DofVec) -> DofVec {
-        let mut g = self.plate.gradient(&self.gauss, w);
-        g[dof::ALPHA] += self.k_alpha * w[dof::ALPHA];
+        let springs = self.spring_force(self.k_alpha, self.k_phi, d.phi, &arr(w));
+        self.plate.gradient(&self.gauss, w) + DofVec::from(springs)
+    }
+
+    /// The root springs' force ∂/∂w of ½k_α α² + ½k_φ(φ_w − φ)² (docs/model.md
+    /// §3; no thorax spring in the rigid model), written once for any scalar
+    /// [`Real`]: f64 in the residual, [`Jet`] in the design gradients, whose
+    /// directions include k_α, k_φ and the driver angle φ.
+    #[inline(always)]
+    pub fn spring_force<S: Real>(&self, k_alpha: S, k_phi: S, phi: S, w: &[S; NDOF]) -> [S; NDOF] {
+        let mut g = [S::from(0.0); NDOF];
+        g[dof::ALPHA] = k_alpha * w[dof::ALPHA];
         if !self.is_rigid() {
-            g[dof::PHI_W] += self.k_phi * (w[dof::PHI_W] - d.phi);
+            g[dof::PHI_W] = k_phi * (w[dof::PHI_W] - phi);
         }
         g
     }
