@@ -1,16 +1,57 @@
 //! The exact design gradients (`simulate_with_gradient`) against central
 //! differences of `simulate` (docs/numerics.md, *Design gradients*).
+//!
+//! Each derivative is compared in elasticity form, p ∂q/∂p / q, against the
+//! central differences at relative steps [`STEPS`] of the variable, where
+//! two neighbouring quotients agree to [`CONVERGED`] of the largest
+//! elasticity of that quantity (the difference quotient has converged; a
+//! peak whose attaining sample moves within the step does not), to
+//! [`AGREE`] of it. Coarse numerics (10 strips, 100 steps per cycle): the
+//! gradient is that of the discrete cycle at any resolution, and the
+//! periodic tolerance 1e-12 keeps the quotients' noise below 1e-8.
 
-use flapopt::design::gradient::{orbit_gradient, Quantities};
-use flapopt::physics::model::Model;
-use flapopt::{simulate_from, simulate_with_gradient, DesignVariable, Params, ProblemFile};
+use flapopt::design::gradient::Quantities;
+use flapopt::{
+    simulate_from, simulate_with_gradient, Acceleration, DesignVariable, Params, PeriodicState,
+    ProblemFile, ThoraxModel,
+};
 
-/// Coarse numerics where the check still means something: the gradient is
-/// that of the discrete cycle, whatever its resolution.
+/// The required agreement, relative to the largest elasticity of the
+/// quantity (the target; measured: at most 8.5e-7, the rigid thorax, over
+/// every case below).
+const AGREE: f64 = 1e-5;
+/// Two quotients at neighbouring steps this close (same scale) have converged.
+const CONVERGED: f64 = 1e-6;
+/// The relative steps of the study. At some steps a perturbed design's
+/// search lands on a neighbouring orbit (coexisting orbits near the
+/// resonances): its quotient then agrees with neither neighbour.
+const STEPS: [f64; 4] = [1e-3, 1e-4, 1e-5, 1e-6];
+
 fn coarse(mut p: Params) -> Params {
     p.numerics.strips = 10;
     p.numerics.steps_per_cycle = 100;
     p.numerics.periodic_tol = 1e-12;
+    // Newton on the full cycle map from the warm start converges to the
+    // orbit nearest the base one (the half-period search prefers the
+    // symmetric orbit, which coexists with asymmetric ones here).
+    p.numerics.acceleration = Acceleration::Shooting;
+    p
+}
+
+fn vehicle(name: &str) -> Params {
+    let path = std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("problems")
+        .join(name);
+    coarse(ProblemFile::load(Some(&path), &[]).unwrap().params)
+}
+
+/// The Nano Hummingbird at 100 steps has coexisting orbits so close that
+/// the perturbed designs' searches land on different ones at every step of
+/// the study; at 200 steps (20 strips) they do not.
+fn nano_hummingbird() -> Params {
+    let mut p = vehicle("nano_hummingbird.toml");
+    p.numerics.steps_per_cycle = 200;
+    p.numerics.strips = 20;
     p
 }
 
@@ -23,37 +64,155 @@ fn set(p: &mut Params, v: DesignVariable, x: f64) {
     }
 }
 
-/// Central differences of the quantities in v at relative steps `rel`.
-fn central(p: &Params, v: DesignVariable, x: f64, rel: f64, start: &flapopt::PeriodicState) -> Quantities {
+/// Central differences of the quantities in v at relative step `rel`.
+fn central(p: &Params, v: DesignVariable, x: f64, rel: f64, start: &PeriodicState) -> [f64; 7] {
     let h = rel * x;
     let at = |s: f64| {
         let mut q = p.clone();
         set(&mut q, v, x + s * h);
-        Quantities::of(&simulate_from(&q, start).unwrap())
+        Quantities::of(&simulate_from(&q, start).unwrap()).named()
     };
     let (a, b) = (at(1.0), at(-1.0));
-    let n: Vec<f64> = a.named().iter().zip(b.named()).map(|(a, b)| (a.1 - b.1) / (2.0 * h)).collect();
-    Quantities {
-        mean_lift_n: n[0],
-        mean_power_w: n[1],
-        mean_positive_power_w: n[2],
-        lift_per_power_n_per_w: n[3],
-        lift_per_positive_power_n_per_w: n[4],
-        peak_driver_torque_nm: n[5],
-        peak_driver_power_w: n[6],
+    std::array::from_fn(|i| (a[i].1 - b[i].1) / (2.0 * h))
+}
+
+/// Check every derivative at `p`; returns the number of (variable,
+/// quantity) pairs whose quotients converged and the largest relative
+/// disagreement among them.
+fn check(p: &Params) -> (usize, f64) {
+    let (r, g) = simulate_with_gradient(p, &[]).unwrap();
+    // The differentiated cycle is the reported one.
+    for ((name, a), (_, b)) in g.values.named().iter().zip(Quantities::of(&r).named()) {
+        assert!((a - b).abs() <= 1e-7 * b.abs(), "{name}: {a} vs {b}");
+    }
+    let values = g.values.named();
+    let elastic = |i: usize, x: f64, d: f64| x * d / values[i].1;
+    let exact: Vec<[f64; 7]> = g
+        .derivatives
+        .iter()
+        .zip(&g.at)
+        .map(|((_, d), &x)| std::array::from_fn(|i| elastic(i, x, d.named()[i].1)))
+        .collect();
+    let scale: [f64; 7] =
+        std::array::from_fn(|i| exact.iter().map(|e| e[i].abs()).fold(0.0, f64::max));
+    let (mut converged, mut worst) = (0, 0.0_f64);
+    for (k, ((v, _), &x)) in g.derivatives.iter().zip(&g.at).enumerate() {
+        if p.thorax.model == ThoraxModel::Rigid && *v == DesignVariable::KPhi {
+            assert!(
+                exact[k].iter().all(|e| *e == 0.0),
+                "the rigid thorax has no k_φ"
+            );
+            continue;
+        }
+        let q: Vec<[f64; 7]> = STEPS
+            .iter()
+            .map(|&h| central(p, *v, x, h, &r.periodic_state))
+            .collect();
+        for i in 0..7 {
+            let e: Vec<f64> = q.iter().map(|q| elastic(i, x, q[i])).collect();
+            // The smallest step whose quotient agrees with the next larger.
+            let Some(b) = e
+                .windows(2)
+                .rev()
+                .find(|w| (w[0] - w[1]).abs() <= CONVERGED * scale[i])
+            else {
+                continue;
+            };
+            converged += 1;
+            let d = (exact[k][i] - b[1]).abs() / scale[i];
+            worst = worst.max(d);
+            assert!(
+                d <= AGREE,
+                "{v:?} {}: exact {} vs central {}",
+                values[i].0,
+                exact[k][i],
+                b[1]
+            );
+        }
+    }
+    (converged, worst)
+}
+
+/// The benchmark: every smooth quantity's quotient converges (the means
+/// and ratios of 4 variables: 20 pairs at least).
+#[test]
+fn benchmark_gradient_matches_central_differences() {
+    let (n, worst) = check(&coarse(Params::hawkmoth_benchmark()));
+    assert!(n >= 20, "{n} converged");
+    println!("benchmark: {n} pairs, worst {worst:.1e}");
+}
+
+/// The rigid thorax: the prescribed φ_w carries the amplitude and frequency.
+#[test]
+fn rigid_thorax_gradient_matches_central_differences() {
+    let mut p = coarse(Params::hawkmoth_benchmark());
+    p.thorax.model = ThoraxModel::Rigid;
+    let (n, worst) = check(&p);
+    assert!(n >= 15, "{n} converged");
+    println!("rigid: {n} pairs, worst {worst:.1e}");
+}
+
+/// Near the primary φ_w resonance (k_φ = 3e-3, natural frequency 1.1–1.3 f,
+/// docs/stiffness-study.md) and in the third-harmonic band (k_φ = 1.5e-2).
+#[test]
+fn near_resonance_gradients_match_central_differences() {
+    for k_phi in [3e-3, 1.5e-2] {
+        let mut p = coarse(Params::hawkmoth_benchmark());
+        p.thorax.k_phi_nm_per_rad = k_phi;
+        let (n, worst) = check(&p);
+        assert!(n >= 20, "k_φ {k_phi}: {n} converged");
+        println!("k_φ {k_phi}: {n} pairs, worst {worst:.1e}");
     }
 }
 
 #[test]
-fn study() {
-    let p = coarse(Params::hawkmoth_benchmark());
+fn vehicle_gradients_match_central_differences() {
+    for (name, p) in [
+        ("robobee", vehicle("robobee.toml")),
+        ("nano_hummingbird", nano_hummingbird()),
+    ] {
+        let (n, worst) = check(&p);
+        assert!(n >= 20, "{name}: {n} converged");
+        println!("{name}: {n} pairs, worst {worst:.1e}");
+    }
+}
+
+/// The step study behind the docs (run with `CASE=robobee.toml STEPS=100
+/// cargo test --release --test gradient step_study -- --ignored
+/// --nocapture`; CASE `k3` is the benchmark at k_φ = 3e-3): per variable and
+/// quantity, the exact derivative and the relative differences of the
+/// central quotients at steps 1e-3 … 1e-6.
+#[test]
+#[ignore]
+fn step_study() {
+    let name = std::env::var("CASE").unwrap_or("robobee.toml".into());
+    let steps: usize = std::env::var("STEPS").map_or(100, |s| s.parse().unwrap());
+    let p = if name == "k3" {
+        let mut p = coarse(Params::hawkmoth_benchmark());
+        p.thorax.k_phi_nm_per_rad = 3e-3;
+        p
+    } else {
+        vehicle(&name)
+    };
+    let mut p = p;
+    p.numerics.steps_per_cycle = steps;
+    p.numerics.strips = steps / 10;
     let (r, g) = simulate_with_gradient(&p, &[]).unwrap();
-    println!("values {:?}\nsim {:?}", g.values, Quantities::of(&r));
-    for (i, (v, d)) in g.derivatives.iter().enumerate() {
-        println!("{v:?} exact {:?}", d.named());
-        for rel in [1e-2, 1e-3, 1e-4, 1e-5] {
-            let fd = central(&p, *v, g.at[i], rel, &r.periodic_state);
-            println!("  {rel:e} {:?}", fd.named());
+    println!("{:?}", r.status);
+    for ((v, d), &x) in g.derivatives.iter().zip(&g.at) {
+        println!("{v:?}");
+        let rows: Vec<[f64; 7]> = [1e-3, 1e-4, 1e-5, 1e-6]
+            .iter()
+            .map(|&h| central(&p, *v, x, h, &r.periodic_state))
+            .collect();
+        for (i, (n, e)) in d.named().iter().enumerate() {
+            println!(
+                "  {n:32} {e:+.9e} {}",
+                rows.iter()
+                    .map(|q| format!("{:+.3e}", (q[i] - e) / e.abs().max(1e-300)))
+                    .collect::<Vec<_>>()
+                    .join(" ")
+            );
         }
     }
 }
