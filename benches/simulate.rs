@@ -3,7 +3,8 @@
 //! (`problems/hawkmoth_benchmark.toml` at its default numerics): the
 //! periodic solvers side by side (shooting, the default, and Anderson mixing),
 //! cold from rest, warm from a neighbour 2 % away in k_α and from the
-//! design's own periodic state (the floor of a warm start), the cost of the
+//! design's own periodic state (the floor of a warm start), a cold
+//! evaluation with its exact design gradient, the cost of the
 //! Floquet analysis alone, and how the cost scales with strips and steps.
 //! The work counters (`stats`) of each solver are printed once.
 //!
@@ -75,6 +76,16 @@ fn solvers(c: &mut Criterion) {
             b.iter(|| evaluate(p))
         });
     }
+    // The same cold evaluation with the exact design gradient in all four
+    // variables (one more sensitivity cycle from the periodic state and two
+    // tangent passes, docs/numerics.md, *Design gradients*).
+    let p = with(Acceleration::Shooting);
+    g.bench_function("cold_shooting_with_gradient", |b| {
+        b.iter(|| {
+            let (r, d) = flapopt::simulate_with_gradient(&p, &[]).expect("converges");
+            r.mean_lift_n + d.derivatives[0].1.mean_lift_n
+        })
+    });
     g.bench_function("warm_shooting_kalpha_2pc", |b| {
         b.iter(|| simulate_from(&q, &start).expect("converges").mean_lift_n)
     });

@@ -216,3 +216,50 @@ fn step_study() {
         }
     }
 }
+
+mod common;
+
+/// `simulate --gradient --format json`: the derivatives by variable and
+/// quantity, the same numbers as the library's, and the elasticities.
+#[test]
+fn cli_gradient_json_matches_the_library() {
+    let set = [
+        "--set",
+        "numerics.strips=10",
+        "--set",
+        "numerics.steps_per_cycle=100",
+    ];
+    let run =
+        common::flapopt(&[&["simulate", "--gradient", "--format", "json"], &set[..]].concat());
+    assert!(run.success, "{}", run.stderr);
+    let v: serde_json::Value = serde_json::from_str(&run.stdout).unwrap();
+    let mut p = Params::hawkmoth_benchmark();
+    p.numerics.strips = 10;
+    p.numerics.steps_per_cycle = 100;
+    let (_, g) = simulate_with_gradient(&p, &[]).unwrap();
+    for (i, (var, d)) in g.derivatives.iter().enumerate() {
+        for (name, x) in d.named() {
+            let json = v["gradient"][var.key()][name].as_f64().unwrap();
+            assert!(
+                (json - x).abs() <= 1e-12 * x.abs(),
+                "{} {name}: {json} vs {x}",
+                var.key()
+            );
+        }
+        let e = v["elasticities"][var.key()].as_f64().unwrap();
+        assert!((e - g.elasticity(i)).abs() <= 1e-12 * e.abs());
+    }
+    let text = common::flapopt(&[&["simulate", "--check-gradient"], &set[..]].concat());
+    assert!(text.success, "{}", text.stderr);
+    assert!(text.stdout.contains("gradient check"), "{}", text.stdout);
+    // 4 variables × 7 quantities, each with its exact value and 3 steps.
+    let rows = text
+        .stdout
+        .lines()
+        .filter(|l| {
+            l.trim_start().starts_with("k_alpha_nm_per_rad")
+                || l.trim_start().starts_with("frequency_hz")
+        })
+        .count();
+    assert_eq!(rows, 14, "{}", text.stdout);
+}

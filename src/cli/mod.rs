@@ -95,6 +95,8 @@ pub enum CliError {
     Problem(#[from] ProblemError),
     #[error("simulation failed: {0}")]
     Simulation(#[from] SimError),
+    #[error("design gradient: {0}")]
+    Gradient(#[from] crate::design::GradientError),
     #[error("{origin}: {error}")]
     Design { origin: String, error: DesignError },
     #[error(transparent)]
@@ -143,7 +145,10 @@ impl CliError {
             CliError::Sweep(_) => EXIT_RUN_FAILURE,
             CliError::Optimizer(crate::optimize::OptError::Solver(_)) => EXIT_RUN_FAILURE,
             CliError::Optimizer(_) => EXIT_BAD_INPUT,
-            CliError::Simulation(_) | CliError::Output(_) | CliError::Stdout(_) => EXIT_RUN_FAILURE,
+            CliError::Simulation(_)
+            | CliError::Gradient(_)
+            | CliError::Output(_)
+            | CliError::Stdout(_) => EXIT_RUN_FAILURE,
         }
     }
 }

@@ -37,12 +37,13 @@ use serde::Serialize;
 use super::DesignVariable;
 use crate::integrate::cycle::{march, Marched, Options};
 use crate::integrate::newmark::Newmark;
-use crate::integrate::periodic::{Scale, SINGULAR_CUTOFF};
+use crate::integrate::periodic::{Scale, MIRROR_LIMIT, SINGULAR_CUTOFF};
 use crate::integrate::record::Stats;
 use crate::integrate::state::State;
 use crate::params::Params;
 use crate::physics::drive::Drive;
 use crate::physics::jet::Jet;
+use crate::physics::kinematics::Frame;
 use crate::physics::model::Model;
 use crate::physics::{dof, DofVec, NDOF};
 use crate::simulate::{simulate, PeriodicState, SimError, SimResult};
@@ -146,25 +147,48 @@ pub fn simulate_with_gradient(
 ) -> Result<(SimResult, Gradient), GradientError> {
     let r = simulate(params)?;
     let model = Model::new(params).map_err(SimError::from)?;
-    let g = orbit_gradient(&model, r.stats.steps_per_cycle, &r.periodic_state, variables)?;
+    let reference = r.final_march.0.as_deref();
+    let g = orbit_gradient(&model, r.stats.steps_per_cycle, &r.periodic_state, reference, variables)?;
     Ok((r, g))
 }
 
 /// The derivatives at the periodic orbit from `start` (a periodic state of
-/// `model` at `steps` steps per cycle).
+/// `model` at `steps` steps per cycle). `reference`, the search's final
+/// cycle from `start`, is used as it is when it carries its exact step
+/// sensitivities, else as the Newton start of each step of the sensitivity
+/// cycle marched from `start` (one Newton iteration a step instead of ~5).
 pub fn orbit_gradient(
     model: &Model,
     steps: usize,
     start: &PeriodicState,
+    reference: Option<&Marched>,
     variables: &[DesignVariable],
 ) -> Result<Gradient, GradientError> {
     let scale = Scale::of(model);
     let nm = Newmark::new(model.drive.period(), steps, scale.rate * scale.rate, model.geom.span);
     let (w0, wd0) = (DofVec::from(start.w), DofVec::from(start.wd));
     let mut stats = Stats::default();
-    let cycle = march(model, &nm, steps, (&w0, &wd0), Options::with_monodromy(), &mut stats)
-        .map_err(|e| GradientError::Cycle { step: e.step })?;
-    let pass = Pass { model, nm, cycle: &cycle, unit: Drive { amplitude: 1.0, ..model.drive } };
+    let exact = reference.filter(|c| {
+        c.local.len() == steps + 1
+            && c.monodromy.is_some()
+            && c.mirror_offset <= MIRROR_LIMIT
+            && c.start.w == w0
+    });
+    let marched;
+    let cycle = match exact {
+        Some(c) => c,
+        None => {
+            let opts = Options {
+                reference: reference.filter(|c| c.states.len() == steps),
+                mirror: Some(MIRROR_LIMIT),
+                ..Options::with_monodromy()
+            };
+            marched = march(model, &nm, steps, (&w0, &wd0), opts, &mut stats)
+                .map_err(|e| GradientError::Cycle { step: e.step })?;
+            &marched
+        }
+    };
+    let pass = Pass { model, nm, cycle, unit: Drive { amplitude: 1.0, ..model.drive } };
     let zero = (Cols::zeros(), Cols::zeros());
     let end = pass.run(zero, |_, _| {}).ok_or(GradientError::Cycle { step: 0 })?;
     let z0 = orbit_derivative(&scale, cycle.monodromy.as_ref(), end)?;
@@ -338,17 +362,19 @@ impl Pass<'_> {
     fn sample(&self, s: &State, d: &Total) -> Sample {
         let m = self.model;
         let w = Self::jets(&s.w, &d.w);
-        let (inertial, aero, lift) =
-            m.dynamics(&w, &Self::jets(&s.wd, &d.wd), &Self::jets(&s.wdd, &d.wdd));
+        let (wd, wdd) = (Self::jets(&s.wd, &d.wd), Self::jets(&s.wdd, &d.wdd));
         let (ka, kp) = (Jet::seed(m.k_alpha, 0), Jet::seed(m.k_phi, 1));
         let springs = m.spring_force(ka, kp, d.phi[0], &w);
         let i = dof::PHI_W;
         // Q_φ: the φ_w row of the residual (rigid; the plate energy has no
-        // φ_w row) or the series spring's k_φ(φ − φ_w) (compliant).
-        let spring_or_wing = if m.is_rigid() {
-            inertial[i] - aero[i] + springs[i]
+        // φ_w row) or the series spring's k_φ(φ − φ_w) (compliant, where
+        // only the aerodynamics are needed, for the lift).
+        let (lift, spring_or_wing) = if m.is_rigid() {
+            let (inertial, aero, lift) = m.dynamics(&w, &wd, &wdd);
+            (lift, inertial[i] - aero[i] + springs[i])
         } else {
-            -springs[i]
+            let frame = Frame::new(&w, &wd);
+            (m.aerodynamic(&frame, &w, &wd, &wdd).1, -springs[i])
         };
         let torque = spring_or_wing + d.phi[2] * m.driver_inertia;
         Sample {
@@ -408,4 +434,58 @@ fn reduce(model: &Model, samples: &[Sample], variables: &[DesignVariable]) -> Gr
             .map(|&v| (v, pick(&|j| j.d[index(v)])))
             .collect(),
     }
+}
+
+/// One variable and quantity of [`check_gradient`]: the exact derivative
+/// beside central differences of [`simulate`].
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct CheckRow {
+    pub variable: DesignVariable,
+    pub quantity: &'static str,
+    pub exact: f64,
+    /// (relative step, central difference, |difference − exact| / max(|exact|, |difference|)).
+    pub central: Vec<(f64, f64, f64)>,
+}
+
+/// The relative steps [`check_gradient`] takes by default.
+pub const CHECK_STEPS: [f64; 3] = [1e-3, 1e-4, 1e-5];
+
+/// The exact derivatives at `params` beside central differences of
+/// [`simulate`] at each relative step (two warm-started simulations per
+/// variable and step, from the periodic state): the user's own check, in
+/// the manner of OpenMDAO's `check_totals`. Where a step's difference
+/// disagrees with its neighbours the perturbed search found another orbit,
+/// or the quantity is non-smooth there (a peak changing sample).
+pub fn check_gradient(
+    params: &Params,
+    variables: &[DesignVariable],
+    steps: &[f64],
+) -> Result<(SimResult, Gradient, Vec<CheckRow>), GradientError> {
+    let (r, g) = simulate_with_gradient(params, variables)?;
+    let mut rows = Vec::new();
+    for ((v, d), &x) in g.derivatives.iter().zip(&g.at) {
+        let mut diffs = Vec::new();
+        for &rel in steps {
+            let h = rel * if x == 0.0 { 1.0 } else { x.abs() };
+            let at = |s: f64| -> Result<[(&'static str, f64); 7], GradientError> {
+                let mut p = params.clone();
+                v.set(&mut p, x + s * h);
+                Ok(Quantities::of(&crate::simulate::simulate_from(&p, &r.periodic_state)?).named())
+            };
+            let (a, b) = (at(1.0)?, at(-1.0)?);
+            diffs.push((rel, std::array::from_fn::<f64, 7, _>(|i| (a[i].1 - b[i].1) / (2.0 * h))));
+        }
+        for (i, (name, exact)) in d.named().into_iter().enumerate() {
+            let central = diffs
+                .iter()
+                .map(|(rel, q)| {
+                    let big = exact.abs().max(q[i].abs());
+                    let e = if big > 0.0 { (q[i] - exact).abs() / big } else { 0.0 };
+                    (*rel, q[i], e)
+                })
+                .collect();
+            rows.push(CheckRow { variable: *v, quantity: name, exact, central });
+        }
+    }
+    Ok((r, g, rows))
 }

@@ -7,7 +7,9 @@ pub mod problem;
 pub mod spec;
 
 pub use analysis::{BetterStep, OnBound, Sensitivity};
-pub use gradient::{simulate_with_gradient, Gradient, GradientError, Quantities};
+pub use gradient::{
+    check_gradient, simulate_with_gradient, CheckRow, Gradient, GradientError, Quantities,
+};
 pub use problem::{Constraint, DesignError, DriverPeaks, EvalError, RunChoice, WingDesign};
 pub use spec::{
     DesignVariable, Objective, OptimizeSpec, PowerMeasure, Scale, VariableSpec, Vehicle,

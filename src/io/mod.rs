@@ -4,6 +4,7 @@ pub mod fields;
 #[cfg(test)]
 mod fixtures;
 pub mod format;
+pub mod gradient;
 pub mod front;
 pub mod history;
 pub mod journal;

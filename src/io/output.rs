@@ -270,6 +270,7 @@ pub(crate) mod tests {
                 steps: 4800,
                 ..Stats::default()
             },
+            final_march: Default::default(),
             suspect: Vec::new(),
             final_cycle: TimeSeries {
                 t_s: col(0.01),

@@ -243,7 +243,7 @@ impl Model {
     /// η (×N1, N2), ζ (×N1, N2); Q_u ≡ 0.
     #[allow(clippy::type_complexity)]
     #[inline(always)]
-    fn aerodynamic<S: Real>(
+    pub(crate) fn aerodynamic<S: Real>(
         &self,
         fr: &Frame<S>,
         w: &[S; NDOF],

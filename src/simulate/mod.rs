@@ -94,6 +94,22 @@ pub struct SimResult {
     pub suspect: Vec<Violation>,
     #[serde(skip)]
     pub final_cycle: TimeSeries,
+    /// The final cycle as marched, where the design gradient
+    /// ([`crate::simulate_with_gradient`]) starts from.
+    #[serde(skip)]
+    #[doc(hidden)]
+    pub final_march: FinalMarch,
+}
+
+/// The final cycle's states and (when it carried them) step sensitivities.
+/// Not part of a result's value: equality ignores it.
+#[derive(Clone, Debug, Default)]
+pub struct FinalMarch(pub Option<std::sync::Arc<crate::integrate::cycle::Marched>>);
+
+impl PartialEq for FinalMarch {
+    fn eq(&self, _: &Self) -> bool {
+        true
+    }
 }
 
 /// Where in the run a step failed: the cycle, the step within it and the
@@ -421,6 +437,7 @@ fn search(
                 };
                 let series = p.cycle.series(model);
                 let mut r = reduce(series, p.stats, model.drive.frequency, status);
+                r.final_march = FinalMarch(Some(std::sync::Arc::new(p.cycle)));
                 r.stability = stability;
                 r.periodic_state = state;
                 return Ok(r);
@@ -553,6 +570,7 @@ fn reduce(series: TimeSeries, stats: Stats, frequency: f64, status: Status) -> S
         stats,
         suspect: Vec::new(),
         final_cycle: series,
+        final_march: FinalMarch::default(),
     }
 }
 
