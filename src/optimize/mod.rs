@@ -31,7 +31,7 @@ pub mod test_problems;
 pub use global::GlobalSolver;
 pub use hybrid::HybridSolver;
 pub use nelder_mead::NelderMeadSolver;
-pub use problem::{ConstrainedProblem, Evaluation};
+pub use problem::{ConstrainedProblem, Evaluation, Gradients};
 pub use pso::PsoSolver;
 pub use runner::{Alternative, Observer, OptResult, Record, Runner, Solver};
 pub use settings::{Bounds, Method, OptError, Settings, StopReason};

@@ -33,6 +33,15 @@ impl Evaluation {
     }
 }
 
+/// The gradients of the objective and of each constraint at one point.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Gradients {
+    /// ∇f, of length n.
+    pub objective: Vec<f64>,
+    /// ∇g_i, m rows of length n.
+    pub constraints: Vec<Vec<f64>>,
+}
+
 /// A box-bounded problem with inequality constraints, in the optimizer's
 /// own coordinates (the wing problem maps its variables to [0, 1]ⁿ).
 pub trait ConstrainedProblem: Sync {
@@ -46,6 +55,12 @@ pub trait ConstrainedProblem: Sync {
     fn num_constraints(&self) -> usize;
     /// Objective and constraints at `x` (inside the bounds), or why not.
     fn evaluate(&self, x: &[f64]) -> Result<Evaluation, Self::Error>;
+    /// The gradients at `x`, when the problem supplies them; the default
+    /// supplies none (`None`), and a method that needs them differences
+    /// [`ConstrainedProblem::evaluate`].
+    fn gradient(&self, _x: &[f64]) -> Option<Result<Gradients, Self::Error>> {
+        None
+    }
 }
 
 /// The object-safe view the runner keeps of any [`ConstrainedProblem`]:

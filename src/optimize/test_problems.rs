@@ -11,7 +11,7 @@
 //! HS24 0 ≤ x ≤ 10; HS29 −10 ≤ x ≤ 10; HS35 0 ≤ x ≤ 10. HS65's start
 //! (−5, 5, 0) is projected into its box, giving (−4.5, 4.5, 0).
 
-use super::problem::{ConstrainedProblem, Evaluation};
+use super::problem::{ConstrainedProblem, Evaluation, Gradients};
 use super::settings::{Method, Settings};
 
 /// One Hock–Schittkowski problem.
@@ -195,6 +195,91 @@ pub fn hs65() -> HsProblem {
 /// All seven problems, in order.
 pub fn all() -> Vec<HsProblem> {
     vec![hs18(), hs21(), hs24(), hs29(), hs30(), hs35(), hs65()]
+}
+
+/// An [`HsProblem`] with the analytic gradients of f and g (of the
+/// minimisation problem as stated; [`ConstrainedProblem::gradient`] negates
+/// ∇f for the maximised objective).
+#[derive(Clone, Debug)]
+pub struct Analytic {
+    pub problem: HsProblem,
+    /// ∇f(x).
+    pub df: fn(&[f64]) -> Vec<f64>,
+    /// ∇gᵢ(x), one row per constraint.
+    pub dg: fn(&[f64]) -> Vec<Vec<f64>>,
+}
+
+impl ConstrainedProblem for Analytic {
+    type Error = String;
+    fn dimension(&self) -> usize {
+        self.problem.dimension()
+    }
+    fn bounds(&self) -> (Vec<f64>, Vec<f64>) {
+        self.problem.bounds()
+    }
+    fn num_constraints(&self) -> usize {
+        self.problem.num_constraints()
+    }
+    fn evaluate(&self, x: &[f64]) -> Result<Evaluation, String> {
+        self.problem.evaluate(x)
+    }
+    fn gradient(&self, x: &[f64]) -> Option<Result<Gradients, String>> {
+        Some(Ok(Gradients {
+            objective: (self.df)(x).iter().map(|d| -d).collect(),
+            constraints: (self.dg)(x),
+        }))
+    }
+}
+
+/// The seven problems of [`all`] with their analytic gradients, in order.
+pub fn analytic() -> Vec<Analytic> {
+    let a = |problem, df, dg| Analytic { problem, df, dg };
+    vec![
+        a(hs18(), |x| vec![0.02 * x[0], 2.0 * x[1]], |x| {
+            vec![vec![x[1], x[0]], vec![2.0 * x[0], 2.0 * x[1]]]
+        }),
+        a(hs21(), |x| vec![0.02 * x[0], 2.0 * x[1]], |_| vec![vec![10.0, -1.0]]),
+        a(
+            hs24(),
+            |x| {
+                let c = 27.0 * SQRT3;
+                vec![
+                    2.0 * (x[0] - 3.0) * x[1].powi(3) / c,
+                    3.0 * ((x[0] - 3.0).powi(2) - 9.0) * x[1] * x[1] / c,
+                ]
+            },
+            |_| vec![vec![1.0 / SQRT3, -1.0], vec![1.0, SQRT3], vec![-1.0, -SQRT3]],
+        ),
+        a(
+            hs29(),
+            |x| vec![-x[1] * x[2], -x[0] * x[2], -x[0] * x[1]],
+            |x| vec![vec![-2.0 * x[0], -4.0 * x[1], -8.0 * x[2]]],
+        ),
+        a(
+            hs30(),
+            |x| vec![2.0 * x[0], 2.0 * x[1], 2.0 * x[2]],
+            |x| vec![vec![2.0 * x[0], 2.0 * x[1], 0.0]],
+        ),
+        a(
+            hs35(),
+            |x| {
+                vec![
+                    -8.0 + 4.0 * x[0] + 2.0 * x[1] + 2.0 * x[2],
+                    -6.0 + 4.0 * x[1] + 2.0 * x[0],
+                    -4.0 + 2.0 * x[2] + 2.0 * x[0],
+                ]
+            },
+            |_| vec![vec![-1.0, -1.0, -2.0]],
+        ),
+        a(
+            hs65(),
+            |x| {
+                let s = 2.0 * (x[0] + x[1] - 10.0) / 9.0;
+                vec![2.0 * (x[0] - x[1]) + s, -2.0 * (x[0] - x[1]) + s, 2.0 * (x[2] - 5.0)]
+            },
+            |x| vec![vec![-2.0 * x[0], -2.0 * x[1], -2.0 * x[2]]],
+        ),
+    ]
 }
 
 /// A thin crescent at a bound (not a Hock–Schittkowski problem): maximise
