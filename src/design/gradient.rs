@@ -154,9 +154,10 @@ pub fn simulate_with_gradient(
 
 /// The derivatives at the periodic orbit from `start` (a periodic state of
 /// `model` at `steps` steps per cycle). `reference`, the search's final
-/// cycle from `start`, is used as it is when it carries its exact step
+/// cycle from `start`, is used as it is when it carries its step
 /// sensitivities, else as the Newton start of each step of the sensitivity
-/// cycle marched from `start` (one Newton iteration a step instead of ~5).
+/// cycle marched from `start` (one Newton iteration a step instead of ~5);
+/// [`simulate`] keeps only its states.
 pub fn orbit_gradient(
     model: &Model,
     steps: usize,

@@ -497,6 +497,7 @@ impl ConstrainedProblem for WingDesign {
         let mut r = simulate(&self.params_at(x))?;
         let evaluation = self.assess(&r);
         r.final_cycle = TimeSeries::default();
+        r.final_march = Default::default();
         self.lock().insert(key(x), r);
         evaluation
     }

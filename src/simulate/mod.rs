@@ -101,14 +101,20 @@ pub struct SimResult {
     pub final_march: FinalMarch,
 }
 
-/// The final cycle's states and (when it carried them) step sensitivities.
-/// Not part of a result's value: equality ignores it.
-#[derive(Clone, Debug, Default)]
+/// The final cycle's states (without its step sensitivities: ~70 kB at
+/// 400 steps). Not part of a result's value: equality and `Debug` ignore it.
+#[derive(Clone, Default)]
 pub struct FinalMarch(pub Option<std::sync::Arc<crate::integrate::cycle::Marched>>);
 
 impl PartialEq for FinalMarch {
     fn eq(&self, _: &Self) -> bool {
         true
+    }
+}
+
+impl std::fmt::Debug for FinalMarch {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str("FinalMarch")
     }
 }
 
@@ -437,7 +443,9 @@ fn search(
                 };
                 let series = p.cycle.series(model);
                 let mut r = reduce(series, p.stats, model.drive.frequency, status);
-                r.final_march = FinalMarch(Some(std::sync::Arc::new(p.cycle)));
+                let mut cycle = p.cycle;
+                (cycle.local, cycle.matrices, cycle.monodromy) = (Vec::new(), Vec::new(), None);
+                r.final_march = FinalMarch(Some(std::sync::Arc::new(cycle)));
                 r.stability = stability;
                 r.periodic_state = state;
                 return Ok(r);
