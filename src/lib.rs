@@ -109,8 +109,9 @@ pub mod cli;
 mod error;
 
 pub use design::{
-    Constraint, DesignError, DesignVariable, EvalError, Objective, OptimizeSpec, PowerMeasure,
-    RunChoice, Scale, VariableSpec, Vehicle, WingDesign,
+    simulate_with_gradient, Constraint, DesignError, DesignVariable, EvalError, Gradient,
+    GradientError, Objective, OptimizeSpec, PowerMeasure, Quantities, RunChoice, Scale,
+    VariableSpec, Vehicle, WingDesign,
 };
 pub use error::Error;
 pub use optimize::{

@@ -7,8 +7,8 @@
 
 use std::path::Path;
 
-use flapopt::problem::ProblemFile;
 use flapopt::params::Params;
+use flapopt::problem::ProblemFile;
 
 fn file(name: &str) -> Params {
     let path = Path::new(env!("CARGO_MANIFEST_DIR"))

@@ -111,6 +111,28 @@ pub struct SimResult {
     /// Time histories of the final (periodic) cycle.
     #[serde(skip)]
     pub final_cycle: TimeSeries,
+    /// The final cycle as marched, where the design gradient
+    /// ([`crate::simulate_with_gradient`]) starts from.
+    #[serde(skip)]
+    #[doc(hidden)]
+    pub final_march: FinalMarch,
+}
+
+/// The final cycle's states (without its step sensitivities: ~70 kB at
+/// 400 steps). Not part of a result's value: equality and `Debug` ignore it.
+#[derive(Clone, Default)]
+pub struct FinalMarch(pub Option<std::sync::Arc<crate::integrate::cycle::Marched>>);
+
+impl PartialEq for FinalMarch {
+    fn eq(&self, _: &Self) -> bool {
+        true
+    }
+}
+
+impl std::fmt::Debug for FinalMarch {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str("FinalMarch")
+    }
 }
 
 /// Where in the run a step failed: the cycle, the step within it and the
@@ -457,6 +479,9 @@ fn search(
                 };
                 let series = p.cycle.series(model);
                 let mut r = reduce(series, p.stats, model.drive.frequency, status);
+                let mut cycle = p.cycle;
+                (cycle.local, cycle.matrices, cycle.monodromy) = (Vec::new(), Vec::new(), None);
+                r.final_march = FinalMarch(Some(std::sync::Arc::new(cycle)));
                 r.stability = stability;
                 r.periodic_state = state;
                 return Ok(r);
@@ -661,6 +686,7 @@ fn reduce(series: TimeSeries, stats: Stats, frequency: f64, status: Status) -> S
         stats,
         suspect: Vec::new(),
         final_cycle: series,
+        final_march: FinalMarch::default(),
     }
 }
 
