@@ -9,7 +9,7 @@
 //! surrogate's PSD projection). Each uses nalgebra's own tolerance, so a
 //! matrix nalgebra reduces gives the same result to the bit.
 
-use nalgebra::{Complex, DMatrix, Dyn, SymmetricEigen, SVD};
+use nalgebra::{Complex, DMatrix, DVector, Dyn, SymmetricEigen, SVD};
 
 /// The most QR sweeps either decomposition may take: a 14 × 14 matrix
 /// converges in a few dozen; this many means it will not.
@@ -35,6 +35,21 @@ pub fn eigenvalues(m: &DMatrix<f64>) -> Option<Vec<Complex<f64>>> {
 /// triangle), or `None`.
 pub fn symmetric_eigen(m: &DMatrix<f64>) -> Option<SymmetricEigen<f64, Dyn>> {
     SymmetricEigen::try_new(finite(m)?.clone(), f64::EPSILON, MAX_ITERATIONS)
+}
+
+/// The generalized symmetric eigenproblem K v = λ M v with M symmetric
+/// positive definite, by Cholesky reduction A = L⁻¹ K L⁻ᵀ: the eigenvalues
+/// λ and the eigenvectors v = L⁻ᵀ y (M-orthonormal), or `None` when M is not
+/// positive definite or a matrix is not finite.
+pub fn generalized_symmetric_eigen(
+    k: &DMatrix<f64>,
+    m: &DMatrix<f64>,
+) -> Option<(DVector<f64>, DMatrix<f64>)> {
+    let l_inv = finite(m)?.clone().cholesky()?.l().try_inverse()?;
+    let a = &l_inv * finite(k)? * l_inv.transpose();
+    let eig = symmetric_eigen(&((&a + a.transpose()) * 0.5))?;
+    let vectors = l_inv.transpose() * eig.eigenvectors;
+    Some((eig.eigenvalues, vectors))
 }
 
 fn finite(m: &DMatrix<f64>) -> Option<&DMatrix<f64>> {

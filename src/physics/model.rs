@@ -139,14 +139,22 @@ impl Model {
     /// The model with Rayleigh stiffness-proportional damping of ratio
     /// `zeta` on its lowest elastic mode (docs/model.md §5.1): C = β K_e,
     /// β = 2ζ/ω_1, ω_1 the lowest in-vacuo frequency of the elastic
-    /// coordinates at rest ([`super::modes::elastic_modes`]).
+    /// coordinates at rest (as [`super::modes::elastic_modes`] reports it).
     pub fn with_structural_damping(mut self, zeta: f64) -> Result<Model, ParamError> {
         self.damping = DofMat::zeros();
         if zeta == 0.0 {
             return Ok(self);
         }
-        let omega_1 = super::modes::elastic_modes(&self)
-            .and_then(|m| m.first().map(|m| m.omega))
+        // The elastic coordinates' block of K and M at rest (α, φ_w held).
+        let zero = DofVec::zeros();
+        let (k, m) = (self.stiffness(&zero), self.mass_matrix(&zero));
+        let n = NDOF - dof::ETA1;
+        let block = |a: &DofMat| {
+            nalgebra::DMatrix::from_fn(n, n, |i, j| a[(dof::ETA1 + i, dof::ETA1 + j)])
+        };
+        let omega_1 = crate::linalg::generalized_symmetric_eigen(&block(&k), &block(&m))
+            .and_then(|(lambda, _)| lambda.iter().copied().reduce(f64::min))
+            .map(|lambda| lambda.max(0.0).sqrt())
             .filter(|w| w.is_finite() && *w > 0.0)
             .ok_or_else(|| {
                 ParamError::new(

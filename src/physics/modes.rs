@@ -44,18 +44,14 @@ fn modes_of(model: &Model, keep: &[usize]) -> Option<Vec<Mode>> {
     let (k_full, m_full) = (model.stiffness(&zero), model.mass_matrix(&zero));
     let k = DMatrix::from_fn(n, n, |i, j| k_full[(keep[i], keep[j])]);
     let m = DMatrix::from_fn(n, n, |i, j| m_full[(keep[i], keep[j])]);
-    let l = m.clone().cholesky()?;
-    let l_inv = l.l().try_inverse()?;
-    let a = &l_inv * k * l_inv.transpose();
-    let a = (&a + a.transpose()) * 0.5;
-    let eig = crate::linalg::symmetric_eigen(&a)?;
+    let (lambdas, vectors) = crate::linalg::generalized_symmetric_eigen(&k, &m)?;
     let mut out = Vec::with_capacity(n);
-    for (i, &lambda) in eig.eigenvalues.iter().enumerate() {
+    for (i, &lambda) in lambdas.iter().enumerate() {
         if !lambda.is_finite() {
             return None;
         }
-        // Back to the coordinates: v = L⁻ᵀ y; kinetic shares v_i (M v)_i.
-        let v = l_inv.transpose() * eig.eigenvectors.column(i);
+        // Kinetic shares v_i (M v)_i of the mode v.
+        let v = vectors.column(i);
         let mv = &m * &v;
         let energy: Vec<f64> = (0..n).map(|j| (v[j] * mv[j]).abs()).collect();
         let total: f64 = energy.iter().sum();
