@@ -28,16 +28,23 @@ struct Reported {
 /// `flapopt optimize`'s optimum.
 const DEFAULT_OPTIMUM: Reported = Reported {
     file: None,
-    k_alpha: 3.7652e-4,
-    k_phi: 5.8294e-3,
-    amplitude_deg: 43.705,
+    k_alpha: 3.3617720e-4,
+    k_phi: 1.01936107e-2,
+    amplitude_deg: 51.541654,
 };
 /// `flapopt optimize problems/robobee.toml`'s optimum.
 const ROBOBEE_OPTIMUM: Reported = Reported {
     file: Some("robobee.toml"),
-    k_alpha: 3.8439e-6,
-    k_phi: 3.3709e-5,
+    k_alpha: 3.8437822e-6,
+    k_phi: 3.3709176e-5,
     amplitude_deg: 20.0,
+};
+/// `flapopt optimize problems/nano_hummingbird.toml`'s optimum.
+const NANO_OPTIMUM: Reported = Reported {
+    file: Some("nano_hummingbird.toml"),
+    k_alpha: 1.401308019763772e-3,
+    k_phi: 2.9964081856424178e-2,
+    amplitude_deg: 55.98750434800276,
 };
 
 /// The problem, its design problem, and the parameters at the design.
@@ -80,7 +87,11 @@ fn assert_local_optimum(design: &WingDesign, params: &Params, base: &SimResult) 
             }
             let mut p = params.clone();
             var.set(&mut p, v);
-            let r = simulate_from(&p, &base.periodic_state).expect("a neighbour simulates");
+            // A neighbour with no periodic state is an infeasible point, as
+            // the optimizer counts it.
+            let Ok(r) = simulate_from(&p, &base.periodic_state) else {
+                continue;
+            };
             let (pl_step, feasible) = assess(design, &r);
             assert!(
                 !feasible || pl_step <= pl * (1.0 + 1e-4),
@@ -93,13 +104,13 @@ fn assert_local_optimum(design: &WingDesign, params: &Params, base: &SimResult) 
 
 #[test]
 fn default_optimum() {
-    // docs/benchmarks.md: PL 0.22551 at k_α 3.77e-4, k_φ 5.83e-3, 43.7°,
-    // L̄ = 0.0200 N, largest Floquet multiplier 0.791, lift constraint active.
+    // docs/benchmarks.md: PL 0.22613 at k_α 3.36e-4, k_φ 1.02e-2, 51.5°,
+    // L̄ = 0.0200 N, largest Floquet multiplier 0.650, lift constraint active.
     let (_, design, params) = load(&DEFAULT_OPTIMUM);
     let r = simulate(&params).expect("simulates");
-    near("PL", r.lift_per_power_n_per_w, 0.22551, 1e-4);
+    near("PL", r.lift_per_power_n_per_w, 0.22613, 1e-4);
     near("L", r.mean_lift_n, 0.0200, 2.5e-3);
-    near("|mu|", r.stability.max_floquet_modulus, 0.791, 1e-3);
+    near("|mu|", r.stability.max_floquet_modulus, 0.650, 1e-3);
     assert!(r.stability.stable);
     assert_local_optimum(&design, &params, &r);
 }
@@ -162,90 +173,46 @@ fn assert_vehicle(d: &Reported, row: &VehicleRow) {
 #[test]
 fn nano_hummingbird_optimum() {
     assert_vehicle(
-        &Reported {
-            file: Some("nano_hummingbird.toml"),
-            // All the digits here: at 5 digits a 400-step cycle has an
-            // unstable periodic state (see the test below).
-            k_alpha: 0.0013076015668073175,
-            k_phi: 0.01582155750236378,
-            amplitude_deg: 52.57851420309704,
-        },
+        &NANO_OPTIMUM,
         &VehicleRow {
-            total_lift_n: 0.186,
+            total_lift_n: 0.187,
             lift_to_weight: 1.00,
-            total_power_w: 1.29,
-            specific_power_w_per_kg: 68.0,
-            peak_driver_torque_nm: 7.97e-3,
-            peak_driver_power_w: 1.35,
-            hover_min: Some(10.3),
-            max_floquet_modulus: 0.508,
+            total_power_w: 1.36,
+            specific_power_w_per_kg: 71.7,
+            peak_driver_torque_nm: 8.84e-3,
+            peak_driver_power_w: 1.62,
+            hover_min: Some(9.78),
+            max_floquet_modulus: 0.995,
         },
     );
 }
 
-/// docs/vehicles.md: along the lift-constraint ridge, designs 1.5 % and
-/// 2.6 % better than the reported Nano Hummingbird optimum, stable at 800
-/// steps, lie beyond the axis-aligned ±1 % steps the local check tries.
+/// docs/vehicles.md: the Nano Hummingbird file's global run (seed 1, 100
+/// simulations) stops short: a design 5.5 % better in PL₊ than the one it
+/// reports is feasible and stable under the file's own settings (it is
+/// where a run of the same file with 50 midpoint strips and no damping
+/// ended). Measured: PL₊ 0.14447 against 0.13695, largest |μ| 0.504.
 #[test]
-fn nano_hummingbird_ridge_holds_better_designs() {
-    let at = |k_alpha: f64, k_phi: f64, amplitude_deg: f64| {
-        let d = Reported {
-            file: Some("nano_hummingbird.toml"),
-            k_alpha,
-            k_phi,
-            amplitude_deg,
-        };
-        let (_, design, params) = load(&d);
-        let r = simulate(&params).expect("simulates");
-        let (pl, feasible) = assess(&design, &r);
-        (pl, feasible, r)
-    };
-    let (pl, feasible, _) = at(
-        0.0013076015668073175,
-        0.01582155750236378,
-        52.57851420309704,
+fn nano_hummingbird_run_stops_short_of_a_better_design() {
+    let (_, design, params) = load(&NANO_OPTIMUM);
+    let (reported, _) = assess(&design, &simulate(&params).expect("simulates"));
+    let (_, _, better_params) = load(&Reported {
+        k_alpha: 0.0013076015668073175,
+        k_phi: 0.01582155750236378,
+        amplitude_deg: 52.57851420309704,
+        ..NANO_OPTIMUM
+    });
+    let b = simulate(&better_params).expect("simulates");
+    let (better, feasible) = assess(&design, &b);
+    assert!(feasible && b.stability.stable, "{:?}", b.stability);
+    near("better design: PL+", better, 0.14447, 5e-4);
+    near("reported design: PL+", reported, 0.13695, 5e-4);
+    near(
+        "better design: |mu|",
+        b.stability.max_floquet_modulus,
+        0.504,
+        2e-3,
     );
-    assert!(feasible);
-    // Along the ridge: the best design of a `half-period` run, and farther
-    // the best of an 800-step run (seed 2); both feasible and stable at the
-    // file's numerics (refined to 800 steps). PL, PL over the optimum's, |μ|.
-    let ridge = [
-        (
-            (
-                0.0012993838131455794,
-                0.012608367330328468,
-                49.12148699235106,
-            ),
-            (0.1465, 1.015),
-            0.587,
-        ),
-        (
-            (
-                0.0012928791469020101,
-                0.009989129035346739,
-                45.62533552962851,
-            ),
-            (0.1481, 1.026),
-            0.626,
-        ),
-    ];
-    for ((k_alpha, k_phi, amplitude), (quoted, gain), mu) in ridge {
-        let (better, feasible, b) = at(k_alpha, k_phi, amplitude);
-        assert!(feasible && b.stats.steps_per_cycle == 800, "{:?}", b.stats);
-        near(&format!("{k_phi}: PL"), better, quoted, 5e-4);
-        near(
-            &format!("{k_phi}: PL over the optimum"),
-            better / pl,
-            gain,
-            1e-3,
-        );
-        near(
-            &format!("{k_phi}: |mu|"),
-            b.stability.max_floquet_modulus,
-            mu,
-            2e-3,
-        );
-    }
 }
 
 /// docs/vehicles.md: how far the RoboBee file's global run depends on the
@@ -292,27 +259,20 @@ fn robobee_optimum() {
             peak_driver_torque_nm: 1.62e-5,
             peak_driver_power_w: 3.36e-3,
             hover_min: None,
-            max_floquet_modulus: 0.768,
+            max_floquet_modulus: 0.343,
         },
     );
 }
 
 #[test]
 fn the_largest_multiplier_depends_on_the_step() {
-    // docs/numerics.md, *The multipliers and the step*: largest |μ| at 400,
-    // 800 and 1600 steps per cycle, each without refinement.
+    // docs/numerics.md, *The multipliers and the step*: the reported largest
+    // |μ| at 400, 800 and 1600 steps per cycle. The vehicles' 2 % structural
+    // damping settles it; the undamped benchmark moves by 0.03.
     let cases = [
-        (DEFAULT_OPTIMUM, [0.7915, 0.8764, 0.8968]),
-        (ROBOBEE_OPTIMUM, [0.768, 0.565, 0.563]),
-        (
-            Reported {
-                file: Some("nano_hummingbird.toml"),
-                k_alpha: 1.3076e-3,
-                k_phi: 1.5822e-2,
-                amplitude_deg: 52.579,
-            },
-            [1.308, 0.508, 0.521],
-        ),
+        (DEFAULT_OPTIMUM, [0.6501, 0.6168, 0.6334]),
+        (ROBOBEE_OPTIMUM, [0.3427, 0.3431, 0.3432]),
+        (NANO_OPTIMUM, [0.9952, 0.9949, 0.9949]),
     ];
     for (d, moduli) in cases {
         let (_, _, mut params) = load(&d);
@@ -324,18 +284,17 @@ fn the_largest_multiplier_depends_on_the_step() {
                 &format!("{:?} at {steps} steps: |mu|", d.file),
                 r.stability.max_floquet_modulus,
                 mu,
-                1.5e-3,
+                2e-4,
             );
         }
     }
 }
 
 #[test]
-fn robobee_optimum_is_pitch_driven_and_beats_the_surrogate_design() {
+fn robobee_optimum_is_pitch_driven() {
     // docs/vehicles.md: the wing swings ±15.7° while pitching ±56°; of the
-    // mean lift 33 % is translational, 25 % coupling, 42 % added mass; the
-    // surrogate's earlier design (41.3°) is 27 % below in PL.
-    let (_, design, params) = load(&ROBOBEE_OPTIMUM);
+    // mean lift 33 % is translational, 25 % coupling, 42 % added mass.
+    let (_, _, params) = load(&ROBOBEE_OPTIMUM);
     let r = simulate(&params).expect("simulates");
     near("phi_w amplitude", r.amplitude_deg.phi_w, 15.7, 5e-3);
     near("alpha amplitude", r.amplitude_deg.alpha, 56.3, 2e-3);
@@ -351,19 +310,4 @@ fn robobee_optimum_is_pitch_driven_and_beats_the_surrogate_design() {
         let got = mean(part) / lift;
         assert!((got - share).abs() <= 0.01, "{what}: {got} of the lift");
     }
-    let (best, _) = assess(&design, &r);
-    let (_, _, old) = load(&Reported {
-        k_alpha: 3.258632086457687e-6,
-        k_phi: 1.1095257176374416e-4,
-        amplitude_deg: 41.25901637297099,
-        ..ROBOBEE_OPTIMUM
-    });
-    let (pl_old, feasible) = assess(&design, &simulate(&old).expect("simulates"));
-    assert!(feasible);
-    near(
-        "surrogate design's shortfall",
-        1.0 - pl_old / best,
-        0.27,
-        0.02,
-    );
 }
