@@ -216,8 +216,8 @@ fn nano_hummingbird_run_stops_short_of_a_better_design() {
 }
 
 /// docs/vehicles.md: how far the RoboBee file's global run depends on the
-/// seed. `flapopt optimize problems/robobee.toml --seeds 5` (measured: 3 of
-/// 5 seeds within 1 % of the best, PL 0.2725; the others 7 % below) must
+/// seed. `flapopt optimize problems/robobee.toml --seeds 5` (measured: 4 of
+/// 5 seeds within 1 % of the best, PL 0.2725; the fifth 6.8 % below) must
 /// keep at least 3 of 5 seeds within 1 % and its best within 0.5 % of the
 /// quoted 0.273. Which seeds miss is the optimizer's path, not asserted.
 #[test]
