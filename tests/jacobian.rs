@@ -162,8 +162,9 @@ fn the_equations_are_mirror_symmetric_over_half_a_period() {
             let f = m.forces(&d, &w, &wd, &wdd).residual;
             let f2 = m.forces(&d2, &rw, &rwd, &rwdd).residual;
             let err = (f2 - r.component_mul(&f)).amax();
+            // Measured ≤ 8.0e-19 relative (rounding in the aerodynamic sums).
             assert!(
-                err <= 1e-14 * f.amax(),
+                err <= 8e-18 * f.amax(),
                 "{thorax:?} {waveform:?}: {err:e} of {:e}",
                 f.amax()
             );
@@ -171,8 +172,9 @@ fn the_equations_are_mirror_symmetric_over_half_a_period() {
             let (a, b) = (m.tangent(&w, &wd, &wdd), m.tangent(&rw, &rwd, &rwdd));
             for (x, y) in [(a.f_w, b.f_w), (a.f_wd, b.f_wd), (a.f_wdd, b.f_wdd)] {
                 let err = (y - x.component_mul(&rr)).amax();
+                // Measured 0: the tangent is mirrored exactly.
                 assert!(
-                    err <= 1e-14 * x.amax(),
+                    err <= 1e-18 * x.amax(),
                     "{thorax:?}: {err:e} of {:e}",
                     x.amax()
                 );

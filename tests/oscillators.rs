@@ -95,13 +95,17 @@ fn stability_verdict_and_the_in_plane_pair() {
         "{}",
         s.in_plane_share
     );
-    assert!((s.in_plane_modulus / modulus(dof::U) - 1.0).abs() < 1e-3);
+    let u_err = (s.in_plane_modulus / modulus(dof::U) - 1.0).abs();
+    eprintln!("in-plane |μ| relative error {u_err:.2e}");
+    assert!(u_err < 1e-3, "{u_err}"); // measured 2.1e-4
     let rest = (0..NDOF)
         .filter(|&i| i != dof::U)
         .map(modulus)
         .fold(0.0, f64::max);
+    let rest_err = (s.max_floquet_modulus / rest - 1.0).abs();
+    eprintln!("largest other |μ| relative error {rest_err:.2e}");
     assert!(
-        (s.max_floquet_modulus / rest - 1.0).abs() < 1e-3,
+        rest_err < 4.4e-6, // measured 4.4e-7
         "{} vs {rest}",
         s.max_floquet_modulus
     );
@@ -127,7 +131,8 @@ fn periodic_state_is_the_forced_response() {
     };
     let (e400, e800) = (err(400), err(800));
     eprintln!("periodic state error {e400:.2e} (400 steps), {e800:.2e} (800)");
-    assert!(e400 < 1e-3, "{e400}");
+    // Measured 7.61e-5 and 1.90e-5: the trapezoidal rule's O(Δt²).
+    assert!(e400 < 7.6e-4, "{e400}");
     assert!((3.5..4.5).contains(&(e400 / e800)), "{e400} {e800}");
 }
 
