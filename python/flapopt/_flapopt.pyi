@@ -145,8 +145,8 @@ class SimResult:
         ``periodic_residual``, ``periodic_tol``, ``converged``, ..."""
     @property
     def timeseries(self) -> Dict[str, npt.NDArray[np.float64]]:
-        """The final cycle, one float64 array of shape ``(steps_per_cycle + 1,)``
-        per quantity, sampled at ``t_s`` (s): angles ``phi``, ``phi_w``,
+        """The final cycle, one float64 array of shape ``(steps_per_cycle,)``
+        per quantity, one sample at the end of every step, at ``t_s`` (s): angles ``phi``, ``phi_w``,
         ``alpha``, ``tip_twist``, ``tip_bending`` (rad), ``u_m`` (m), lift
         ``lift_n`` and its parts (N), power ``power_w`` and its parts (W),
         torque (N·m) — the columns of ``timeseries.csv``."""
