@@ -440,7 +440,7 @@ impl Axis {
             .map_or_else(|| name.clone(), |v| v.field().to_string());
         let spec = VariableSpec::new(min, max, scale);
         let values = (0..n)
-            .map(|i| spec.from_unit(i as f64 / (n - 1) as f64))
+            .map(|i| spec.at_unit(i as f64 / (n - 1) as f64))
             .collect();
         Ok(Axis {
             name,

@@ -386,7 +386,7 @@ impl WingDesign {
         self.variables
             .iter()
             .zip(x)
-            .map(|((_, v), &u)| v.from_unit(u))
+            .map(|((_, v), &u)| v.at_unit(u))
             .collect()
     }
 

@@ -199,7 +199,7 @@ impl VariableSpec {
     }
 
     /// Physical value at normalised coordinate `u` (clamped to [0, 1]).
-    pub fn from_unit(&self, u: f64) -> f64 {
+    pub fn at_unit(&self, u: f64) -> f64 {
         let u = u.clamp(0.0, 1.0);
         if u == 1.0 {
             return self.max;
@@ -337,10 +337,10 @@ mod tests {
                 scale,
                 start: None,
             };
-            assert_eq!(v.from_unit(0.0), 1e-4);
-            assert_eq!(v.from_unit(1.0), 3e-3);
-            assert_eq!(v.from_unit(-0.5), 1e-4);
-            assert!((v.to_unit(v.from_unit(0.3)) - 0.3).abs() < 1e-12);
+            assert_eq!(v.at_unit(0.0), 1e-4);
+            assert_eq!(v.at_unit(1.0), 3e-3);
+            assert_eq!(v.at_unit(-0.5), 1e-4);
+            assert!((v.to_unit(v.at_unit(0.3)) - 0.3).abs() < 1e-12);
         }
         let log = VariableSpec {
             min: 1e-4,
@@ -348,7 +348,7 @@ mod tests {
             scale: Scale::Log,
             start: None,
         };
-        assert!((log.from_unit(0.5) - 1e-3).abs() < 1e-15);
+        assert!((log.at_unit(0.5) - 1e-3).abs() < 1e-15);
     }
 
     #[test]

@@ -365,7 +365,7 @@ impl Bounds {
     }
 
     /// The point at unit coordinates `u`.
-    pub fn from_unit(&self, u: &[f64]) -> Vec<f64> {
+    pub fn at_unit(&self, u: &[f64]) -> Vec<f64> {
         u.iter()
             .zip(self.lower.iter().zip(&self.upper))
             .map(|(&v, (&l, &u))| l + v * (u - l))

@@ -52,7 +52,7 @@ fn modes_of(model: &Model, keep: &[usize]) -> Option<Vec<Mode>> {
         }
         // Kinetic shares v_i (M v)_i of the mode v.
         let v = vectors.column(i);
-        let mv = &m * &v;
+        let mv = &m * v;
         let energy: Vec<f64> = (0..n).map(|j| (v[j] * mv[j]).abs()).collect();
         let total: f64 = energy.iter().sum();
         let (j, &e) = energy

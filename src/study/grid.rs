@@ -125,7 +125,7 @@ impl Axis {
             scale: self.scale,
             start: None,
         }
-        .from_unit(i as f64 / (self.n - 1) as f64)
+        .at_unit(i as f64 / (self.n - 1) as f64)
     }
 
     /// All values in order.

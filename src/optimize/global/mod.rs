@@ -153,7 +153,7 @@ impl Solver for GlobalSolver {
         // 2. Space-filling design.
         let known = unit_points(runner, &bounds);
         let design = maximin_lhs(3 * n + 2, n, &known, &mut rng);
-        let xs: Vec<Vec<f64>> = design.iter().map(|u| bounds.from_unit(u)).collect();
+        let xs: Vec<Vec<f64>> = design.iter().map(|u| bounds.at_unit(u)).collect();
         runner.evaluate_batch(&xs);
         // 3–4. Explore, polish, repeat; keep the last share for step 5.
         let final_from = budget - ((budget as f64) * FINAL_SHARE) as usize;
@@ -163,7 +163,7 @@ impl Solver for GlobalSolver {
             if batch.is_empty() {
                 return Ok(StopReason::Stalled);
             }
-            let xs: Vec<Vec<f64>> = batch.iter().map(|u| bounds.from_unit(u)).collect();
+            let xs: Vec<Vec<f64>> = batch.iter().map(|u| bounds.at_unit(u)).collect();
             runner.evaluate_batch(&xs);
             round += 1;
             if round % ROUNDS_PER_POLISH == 0 && !runner.exhausted() {
@@ -526,5 +526,5 @@ fn seed(history: &[Record], bounds: &Bounds, marked: &[usize], tried: &Tried) ->
             && nearest(u, &tried.seeds) >= FAR_SEED;
         (isolated && fresh && (competitive || far)).then_some(-f)
     })?;
-    Some(bounds.from_unit(&candidates[i].0))
+    Some(bounds.at_unit(&candidates[i].0))
 }
