@@ -88,7 +88,9 @@ const STALL_CYCLES: usize = 8;
 const PLAIN_CYCLES: usize = 4;
 
 /// Plain marching gives up when the mismatch has not halved for this many
-/// cycles (a lightly damped transient decays slowly).
+/// cycles (a lightly damped transient decays slowly), or sooner when its
+/// trend cannot reach the tolerance within the cycle budget
+/// ([`beyond_budget`]).
 const GIVE_UP_CYCLES: usize = 50;
 /// Anderson mixing gives up sooner: where it converges it halves the
 /// mismatch within a few cycles; where the motion does not settle (e.g.
@@ -172,7 +174,14 @@ pub struct PeriodicSettings {
 /// Why no periodic state was found.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum PeriodicError {
-    Step { cycle: usize, error: CycleError },
+    /// A step of cycle `cycle` failed; `lowest` is the smallest cycle-start
+    /// mismatch of the cycles the search completed before it (∞ if none):
+    /// how near it came to a periodic state.
+    Step {
+        cycle: usize,
+        error: CycleError,
+        lowest: f64,
+    },
     NotPeriodic { cycles: usize, residual: f64 },
 }
 
@@ -226,6 +235,9 @@ struct Search<'a, M> {
     /// The reflection signs r while the shooting runs on the half-period
     /// map Ψ(X) = R X(T/2) ([`Search::predict_and_shoot`], [`Search::unfold`]).
     half: Option<DofVec>,
+    /// The smallest cycle-start mismatch of any cycle completed so far
+    /// (what a failed step reports, [`PeriodicError::Step`]).
+    lowest: f64,
 }
 
 /// How accurately a cycle's steps are solved.
@@ -306,7 +318,11 @@ impl<M: Dynamics> Search<'_, M> {
             opts,
             &mut self.stats,
         )
-        .map_err(|error| PeriodicError::Step { cycle, error })?;
+        .map_err(|error| PeriodicError::Step {
+            cycle,
+            error,
+            lowest: self.lowest,
+        })?;
         let end = match half {
             Some(r) => {
                 // Ψ(X) = R X(T/2), ∂Ψ/∂X = R T_h.
@@ -334,6 +350,7 @@ impl<M: Dynamics> Search<'_, M> {
         let g = self.scale.pack(&end.w, &end.wd);
         let residual = (&g - &x).amax();
         self.stats.periodic_residual = residual;
+        self.lowest = self.lowest.min(residual);
         Ok(Eval {
             x,
             g,
@@ -537,7 +554,11 @@ impl<M: Dynamics> Search<'_, M> {
         let cycle = self.stats.cycles + 1;
         let steps = self.set.steps_per_cycle / 2;
         let second = march(self.model, &self.nm, steps, (&w, &wd), opts, &mut self.stats)
-            .map_err(|error| PeriodicError::Step { cycle, error })?;
+            .map_err(|error| PeriodicError::Step {
+            cycle,
+            error,
+            lowest: self.lowest,
+        })?;
         self.stats.cycles = cycle;
         let shift = 0.5 * self.model.period();
         let mut full = e.cycle;
@@ -554,6 +575,7 @@ impl<M: Dynamics> Search<'_, M> {
         let g = self.scale.pack(&full.end.w, &full.end.wd);
         let residual = (&g - &e.x).amax();
         self.stats.periodic_residual = residual;
+        self.lowest = self.lowest.min(residual);
         if residual > self.set.tol {
             return Ok(Err(e.g));
         }
@@ -699,7 +721,9 @@ impl<M: Dynamics> Search<'_, M> {
                 } else {
                     GIVE_UP_CYCLES
                 };
-                if since_lowest >= give_up_cycles {
+                let hopeless = !anderson_on
+                    && beyond_budget(since_lowest, lowest, self.set.tol, self.set.max_cycles.saturating_sub(self.stats.cycles));
+                if since_lowest >= give_up_cycles || hopeless {
                     return Err(give_up(self.stats.cycles, lowest.min(residual)));
                 }
             }
@@ -737,6 +761,14 @@ impl<M: Dynamics> Search<'_, M> {
         }
         Err(give_up(self.stats.cycles, residual))
     }
+}
+
+/// Whether plain marching's mismatch trend rules out reaching `tol` in the
+/// `left` cycles of the budget: the lowest mismatch `lowest` has not halved
+/// for `since` cycles, so at best it halves every `since` cycles from now on,
+/// and the tolerance is still `since`·log₂(`lowest`/`tol`) cycles away.
+fn beyond_budget(since: usize, lowest: f64, tol: f64, left: usize) -> bool {
+    since as f64 * (lowest / tol).log2() > left as f64
 }
 
 /// Whether the orbit's multipliers say stable (none known: not).
@@ -811,6 +843,7 @@ pub fn steady_state_from<M: Dynamics>(
         exact: None,
         shooting: false,
         half: None,
+        lowest: f64::INFINITY,
     };
     let (w, wd) = start.copied().unwrap_or_else(|| rest(model));
     let x = scale.pack(&w, &wd);

@@ -40,8 +40,8 @@ pub struct Status {
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub fallback_from: Option<String>,
     /// The steps per cycle requested, when the result was marched with more
-    /// (`stats.steps_per_cycle`): after a failed step, or a "runs away"
-    /// verdict at the fewer (`simulate_model_from`).
+    /// (`stats.steps_per_cycle`): after a failed step at the fewer
+    /// (`simulate_model_from`).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub refined_from: Option<usize>,
 }
@@ -323,53 +323,37 @@ pub fn simulate_model(model: &Model, set: &PeriodicSettings) -> Result<SimResult
 
 /// [`simulate_model`] from a given cycle-start state (or rest).
 ///
-/// Where the requested solver finds no periodic state (a step fails at
-/// every step count, or the search gives up), Anderson mixing from rest and
-/// then plain marching from rest are tried in turn (at the steps per cycle
-/// the requested solver ended at, without refinement), and the first periodic
+/// The requested solver runs first; after a failed step it is repeated with
+/// twice the steps per cycle, up to [`MAX_REFINEMENTS`] times. A solver with
+/// fallbacks (`shooting`, `half-period`) is repeated only where its search
+/// came within [`SETTLING`] of a periodic state before the step failed: one
+/// that never came near one shows a motion that does not settle at its
+/// steps, and its repetitions at finer steps would cost more of the same.
+///
+/// Where the requested solver finds no periodic state, Anderson mixing from
+/// rest and then plain marching from rest are tried in turn, from the steps
+/// per cycle the requested solver ended at, each repeated with twice the
+/// steps after a failed step within the same [`MAX_REFINEMENTS`] doublings
+/// of the requested steps: a step too long for the motion fails every
+/// solver alike, and a designer would otherwise be told that a motion runs
+/// away which a finer step marches to a periodic state. The first periodic
 /// state found is returned, with [`Status::fallback_from`] saying why the
 /// requested solver failed; its stability verdict is that of its own orbit
 /// (an unstable orbit that mixing converges to is reported as unstable).
 /// Where none finds one, [`SimError::NoPeriodicState`] carries every
 /// solver's error and what plain marching from rest did ([`Verdict`]).
-///
-/// Where plain marching's steps diverge too (the verdict [`Verdict::RunsAway`])
-/// the whole sequence is repeated with twice the steps per cycle, within the
-/// same [`MAX_REFINEMENTS`] doublings of the requested steps: a step too long
-/// for the motion fails every solver alike, and a designer would otherwise be
-/// told that a motion runs away which a finer step marches to a periodic state.
 pub fn simulate_model_from(
     model: &Model,
     set: &PeriodicSettings,
     start: Option<&PeriodicState>,
 ) -> Result<SimResult, SimError> {
     let most = set.steps_per_cycle << MAX_REFINEMENTS;
-    let mut at = *set;
-    loop {
-        let doublings = (most / at.steps_per_cycle).trailing_zeros() as usize;
-        let r = round(model, &at, start, doublings);
-        // The steps the requested solver ended at, where the verdict is
-        // "runs away".
-        let end = match &r {
-            Err(SimError::NoPeriodicState {
-                verdict: Verdict::RunsAway { .. },
-                first,
-                ..
-            }) => first_steps(first),
-            _ => None,
-        };
-        match end {
-            Some(end) if end < most => at.steps_per_cycle = 2 * end,
-            _ => {
-                return r.map(|mut r| {
-                    if r.stats.steps_per_cycle != set.steps_per_cycle {
-                        r.status.refined_from = Some(set.steps_per_cycle);
-                    }
-                    r
-                })
-            }
+    round(model, set, start, most).map(|mut r| {
+        if r.stats.steps_per_cycle != set.steps_per_cycle {
+            r.status.refined_from = Some(set.steps_per_cycle);
         }
-    }
+        r
+    })
 }
 
 /// The steps per cycle a failed search ended at (after its refinements).
@@ -385,39 +369,59 @@ fn first_steps(e: &SimError) -> Option<usize> {
     }
 }
 
-/// One round of [`simulate_model_from`]: the requested solver (with up to
-/// `refinements` doublings of the steps after a failed step), then the
-/// fallbacks from rest at the steps it ended at.
+/// When a search is repeated with finer steps after a failed step.
+#[derive(Clone, Copy, PartialEq)]
+enum Refine {
+    /// Always (within the doublings allowed).
+    Always,
+    /// Only where the search came within [`SETTLING`] of a periodic state.
+    WhileSettling,
+}
+
+/// The smallest cycle-start mismatch (scaled ∞-norm) a search with
+/// fallbacks must have reached before a failed step to be repeated at finer
+/// steps. Measured (docs/numerics.md, *Cheap failures*): a shooting whose
+/// repetition at twice the steps converges came to 1.6e-2 before its step
+/// failed; those near k_φ 3e-3 whose repetitions all fail, or that only the
+/// fallbacks from rest settle, came no nearer than 0.14.
+pub const SETTLING: f64 = 0.05;
+
+/// [`simulate_model_from`] within `most` steps per cycle: the requested
+/// solver (refined only while settling where fallbacks follow), then the
+/// fallbacks from rest, refined after any failed step.
 fn round(
     model: &Model,
     set: &PeriodicSettings,
     start: Option<&PeriodicState>,
-    refinements: usize,
+    most: usize,
 ) -> Result<SimResult, SimError> {
-    let first = match search(model, set, start, refinements) {
-        Ok(r) => return Ok(r),
-        Err(e) => e,
-    };
-    // The steps per cycle the requested solver ended at (after refinements).
-    let steps = first_steps(&first);
     let fallbacks: &[Acceleration] = match set.acceleration {
-        _ if steps.is_none() => &[],
         Acceleration::Shooting | Acceleration::HalfPeriod => &[Acceleration::Anderson, Acceleration::None],
         Acceleration::Anderson => &[Acceleration::None],
         Acceleration::None if start.is_some() => &[Acceleration::None],
         Acceleration::None => &[],
     };
-    if fallbacks.is_empty() {
+    let refine = if fallbacks.is_empty() {
+        Refine::Always
+    } else {
+        Refine::WhileSettling
+    };
+    let first = match search(model, set, start, most, refine) {
+        Ok(r) => return Ok(r),
+        Err(e) => e,
+    };
+    // The steps per cycle the requested solver ended at (after refinements).
+    let Some(steps) = first_steps(&first).filter(|_| !fallbacks.is_empty()) else {
         return Err(first);
-    }
+    };
     let mut tried = Vec::new();
     for &acceleration in fallbacks {
         let fallback = PeriodicSettings {
             acceleration,
-            steps_per_cycle: steps.unwrap_or(set.steps_per_cycle),
+            steps_per_cycle: steps,
             ..*set
         };
-        match search(model, &fallback, None, 0) {
+        match search(model, &fallback, None, most, Refine::Always) {
             Ok(mut r) => {
                 r.status.requested = set.acceleration;
                 r.status.warm_start = false;
@@ -447,12 +451,13 @@ fn round(
 }
 
 /// One solver's search, repeated with twice the steps per cycle after a
-/// failed step, at most `refinements` times.
+/// failed step (as `refine` says), up to `most` steps per cycle.
 fn search(
     model: &Model,
     set: &PeriodicSettings,
     start: Option<&PeriodicState>,
-    refinements: usize,
+    most: usize,
+    refine: Refine,
 ) -> Result<SimResult, SimError> {
     let start = start.map(|s| (DofVec::from(s.w), DofVec::from(s.wd)));
     let mut attempt = *set;
@@ -494,8 +499,13 @@ fn search(
                     tol: set.tol,
                 })
             }
-            Err(PeriodicError::Step { cycle, error }) => {
-                if attempts.len() > refinements {
+            Err(PeriodicError::Step {
+                cycle,
+                error,
+                lowest,
+            }) => {
+                let unsettled = refine == Refine::WhileSettling && lowest > SETTLING;
+                if 2 * attempt.steps_per_cycle > most || unsettled {
                     let at = Place {
                         cycle,
                         step: error.step,
