@@ -324,7 +324,7 @@ pub fn simulate_model(model: &Model, set: &PeriodicSettings) -> Result<SimResult
 /// [`simulate_model`] from a given cycle-start state (or rest).
 ///
 /// The requested solver runs first; after a failed step it is repeated with
-/// twice the steps per cycle, up to [`MAX_REFINEMENTS`] times. A solver with
+/// twice the steps per cycle, up to `MAX_REFINEMENTS` (2) times. A solver with
 /// fallbacks (`shooting`, `half-period`) is repeated only where its search
 /// came within [`SETTLING`] of a periodic state before the step failed: one
 /// that never came near one shows a motion that does not settle at its
@@ -333,7 +333,7 @@ pub fn simulate_model(model: &Model, set: &PeriodicSettings) -> Result<SimResult
 /// Where the requested solver finds no periodic state, Anderson mixing from
 /// rest and then plain marching from rest are tried in turn, from the steps
 /// per cycle the requested solver ended at, each repeated with twice the
-/// steps after a failed step within the same [`MAX_REFINEMENTS`] doublings
+/// steps after a failed step within the same `MAX_REFINEMENTS` (2) doublings
 /// of the requested steps: a step too long for the motion fails every
 /// solver alike, and a designer would otherwise be told that a motion runs
 /// away which a finer step marches to a periodic state. The first periodic
@@ -382,8 +382,8 @@ enum Refine {
 /// fallbacks must have reached before a failed step to be repeated at finer
 /// steps. Measured (docs/numerics.md, *Cheap failures*): a shooting whose
 /// repetition at twice the steps converges came to 1.6e-2 before its step
-/// failed; those near k_φ 3e-3 whose repetitions all fail, or that only the
-/// fallbacks from rest settle, came no nearer than 0.14.
+/// failed; the traced ones whose repetitions all fail, or that only a
+/// fallback from rest settles, came no nearer than 0.28.
 pub const SETTLING: f64 = 0.05;
 
 /// [`simulate_model_from`] within `most` steps per cycle: the requested
