@@ -183,8 +183,8 @@ fn override_reaches_the_field_it_names() {
 
 /// Where no solver finds a periodic state (k_φ 3e-3 at 80°, near the
 /// primary φ_w resonance), the one-line error gives the requested solver's
-/// failure, each fallback from rest (at the 4× steps per cycle the
-/// requested solver's retries ended at) and the verdict.
+/// failure, each fallback from rest (Anderson mixing's at the 4× steps per
+/// cycle its own retries end at) and the verdict.
 #[test]
 fn failed_search_reports_every_solver_and_a_verdict() {
     let run = flapopt(&[
