@@ -41,10 +41,12 @@ fn reported_steps(e: &SimError) -> usize {
 
 /// Measured (shooting, half-period): 30° converges (L̄ −2.3595e-2 N, from
 /// Anderson mixing after shooting stalls); 40–80° each fail with "does not
-/// settle", the error naming 3.3e4–6.7e4 steps (shooting) and 3.3e4–7.4e4
-/// (half-period), against 1.3e5–2.1e5 (shooting) where every failed step of
-/// the shooting is retried at 800 and 1600 steps and plain marching runs 50
-/// cycles without halving its mismatch. Bound: 1e5, below the latter.
+/// settle", the errors naming 1.42e5, 7.5e4, 6.8e4, 6.4e4 and 6.2e4 steps
+/// (shooting; half-period 1.49e5, 7.5e4, 7.2e4, 6.4e4, 6.2e4), 4.1e5 and
+/// 4.2e5 in all, against 1.31e5, 2.10e5, 1.78e5, 1.63e5 and 1.54e5 (8.4e5)
+/// where every failed step of the shooting is retried at 800 and 1600 steps
+/// and plain marching runs 50 cycles without halving its mismatch. Bounds:
+/// 1.6e5 each and 5e5 in all.
 fn check(acceleration: Acceleration) {
     let ok = simulate(&corner(30.0, acceleration)).expect("30° has a periodic orbit");
     assert!(
@@ -57,7 +59,7 @@ fn check(acceleration: Acceleration) {
         "{}",
         ok.mean_lift_n
     );
-    let mut worst = 0;
+    let (mut worst, mut total) = (0, 0);
     for amplitude in [40.0, 50.0, 60.0, 70.0, 80.0] {
         let e = simulate(&corner(amplitude, acceleration)).expect_err("no periodic orbit");
         let text = e.to_string();
@@ -79,8 +81,10 @@ fn check(acceleration: Acceleration) {
         let steps = reported_steps(&e);
         eprintln!("{acceleration:?} {amplitude}°: {steps} steps named; {text}");
         worst = worst.max(steps);
+        total += steps;
     }
-    assert!(worst <= 100_000, "{worst} steps");
+    assert!(worst <= 160_000, "{worst} steps");
+    assert!(total <= 500_000, "{total} steps in all");
 }
 
 #[test]

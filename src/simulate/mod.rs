@@ -332,7 +332,8 @@ pub fn simulate_model(model: &Model, set: &PeriodicSettings) -> Result<SimResult
 ///
 /// Where the requested solver finds no periodic state, Anderson mixing from
 /// rest and then plain marching from rest are tried in turn, from the steps
-/// per cycle the requested solver ended at, each repeated with twice the
+/// per cycle the requested solver ended at (the finest, `most`, where it
+/// stopped refining unsettled), each repeated with twice the
 /// steps after a failed step within the same `MAX_REFINEMENTS` (2) doublings
 /// of the requested steps: a step too long for the motion fails every
 /// solver alike, and a designer would otherwise be told that a motion runs
@@ -410,10 +411,16 @@ fn round(
         Ok(r) => return Ok(r),
         Err(e) => e,
     };
-    // The steps per cycle the requested solver ended at (after refinements).
-    let Some(steps) = first_steps(&first).filter(|_| !fallbacks.is_empty()) else {
+    // The steps per cycle the requested solver ended at (after
+    // refinements), or the finest where a failed step left it unsettled
+    // below them: the steps its refinements would have reached, where the
+    // fallbacks from rest march the motions that coarser steps cannot.
+    let Some(mut steps) = first_steps(&first).filter(|_| !fallbacks.is_empty()) else {
         return Err(first);
     };
+    if matches!(first, SimError::NewtonFailed { .. } | SimError::NonFinite { .. }) && 2 * steps <= most {
+        steps = most;
+    }
     let mut tried = Vec::new();
     for &acceleration in fallbacks {
         let fallback = PeriodicSettings {
