@@ -1,14 +1,16 @@
 //! One full evaluation (build the model, find the periodic state, reduce to
 //! cycle means) of the default benchmark problem
 //! (`problems/hawkmoth_benchmark.toml` at its default numerics): the
-//! periodic solvers side by side (shooting, the default, and Anderson mixing),
+//! default cold evaluation beside the paper's reading (`cost`), the
+//! periodic solvers side by side (half-period, the default, shooting and
+//! Anderson mixing),
 //! cold from rest, warm from a neighbour 2 % away in k_α and from the
 //! design's own periodic state (the floor of a warm start), a cold
 //! evaluation with its exact design gradient, the cost of the
 //! Floquet analysis alone, and how the cost scales with strips and steps.
 //! The work counters (`stats`) of each solver are printed once.
 //!
-//! `cargo bench --bench simulate` (filters: `solvers`, `floquet`, `strips`,
+//! `cargo bench --bench simulate` (filters: `cost`, `solvers`, `floquet`, `strips`,
 //! `cold_span_rule`, `steps_per_cycle`). Kept short (10 samples), since one evaluation takes
 //! about 0.1 s (Anderson mixing about 0.4 s).
 
@@ -50,8 +52,8 @@ fn neighbour() -> (Params, PeriodicState) {
     (p, start)
 }
 
-/// The solvers compared side by side: the default, its half-period
-/// variant and Anderson mixing.
+/// The solvers compared side by side: shooting on the full cycle, the
+/// default half-period search and Anderson mixing.
 const SOLVERS: [Acceleration; 3] = [
     Acceleration::Shooting,
     Acceleration::HalfPeriod,
@@ -207,6 +209,36 @@ fn span_rule(c: &mut Criterion) {
     g.finish();
 }
 
+/// The cost target side by side in one run: the default cold evaluation
+/// (the file's numerics: `half-period`, 16 Gauss points, verdict included),
+/// the paper's reading (`shooting` on 50 midpoint strips), `shooting` on the
+/// default span rule, and the default with its exact design gradient in all
+/// four variables.
+fn cost(c: &mut Criterion) {
+    let mut g = quick(c);
+    let mut paper = with(Acceleration::Shooting);
+    paper.numerics.span_rule = SpanRule::Midpoint;
+    paper.numerics.strips = 50;
+    let cases = [
+        ("default", hawkmoth()),
+        ("shooting_midpoint_50", paper),
+        ("shooting_gauss_16", with(Acceleration::Shooting)),
+    ];
+    for (name, p) in &cases {
+        g.bench_with_input(BenchmarkId::new("cost", name), p, |b, p| {
+            b.iter(|| evaluate(p))
+        });
+    }
+    let p = hawkmoth();
+    g.bench_function(BenchmarkId::new("cost", "default_with_gradient"), |b| {
+        b.iter(|| {
+            let (r, d) = flapopt::simulate_with_gradient(&p, &[]).expect("converges");
+            r.mean_lift_n + d.derivatives[0].1.mean_lift_n
+        })
+    });
+    g.finish();
+}
+
 fn steps(c: &mut Criterion) {
     let mut g = quick(c);
     for n in [200, 400, 800] {
@@ -223,6 +255,6 @@ criterion_group! {
     name = benches;
     // No plots: they need system fonts, and medians are what is reported.
     config = Criterion::default().without_plots();
-    targets = solvers, floquet, strips, span_rule, steps
+    targets = cost, solvers, floquet, strips, span_rule, steps
 }
 criterion_main!(benches);

@@ -219,7 +219,7 @@ fn default_span_rule() -> SpanRule {
     SpanRule::Gauss
 }
 fn default_acceleration() -> Acceleration {
-    Acceleration::Shooting
+    Acceleration::HalfPeriod
 }
 
 impl Default for Numerics {

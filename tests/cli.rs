@@ -201,7 +201,7 @@ fn failed_search_reports_every_solver_and_a_verdict() {
     assert_eq!(run.code, Some(1), "{}", run.stderr);
     assert_eq!(run.stderr.lines().count(), 1, "{}", run.stderr);
     for needle in [
-        "error: simulation failed: no periodic state: shooting: ",
+        "error: simulation failed: no periodic state: half-period: ",
         "; anderson from rest: Newton-Raphson failed at cycle ",
         " of 400 (t = ",
         "; none from rest: ",

@@ -202,7 +202,7 @@ fn the_failing_corner_is_solved_or_explained() {
             Some(e) => {
                 failed += 1;
                 for needle in [
-                    "shooting: ",
+                    "half-period: ",
                     "anderson from rest: ",
                     "none from rest: ",
                     "verdict: ",

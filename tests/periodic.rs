@@ -148,7 +148,7 @@ fn periodic_solver_does_not_move_the_means() {
     let mut p = hawkmoth();
     p.numerics.steps_per_cycle = 800;
     let solved = run(&p);
-    assert_eq!(p.numerics.acceleration, Acceleration::Shooting);
+    assert_eq!(p.numerics.acceleration, Acceleration::HalfPeriod);
     let m = Model::new(&p).unwrap();
     let rate = 2.0 * std::f64::consts::PI * p.drive.frequency_hz;
     let steps = solved.stats.steps_per_cycle;

@@ -69,7 +69,7 @@ fn march_from_rest(
     Ok(last.expect("at least one cycle"))
 }
 
-/// Shooting (the default), Anderson mixing and plain marching reach the same
+/// Shooting, Anderson mixing and plain marching reach the same
 /// L̄ and P̄ within 1e-5 on the rigid and the compliant benchmark. Plain
 /// marching never meets the tolerance (the in-plane ringing does not
 /// decay), so it marches 40 cycles from rest and its last cycle is compared;
@@ -85,6 +85,7 @@ fn shooting_matches_plain_marching_and_anderson() {
     for thorax in [ThoraxModel::Rigid, ThoraxModel::Compliant] {
         let mut p = benchmark(thorax);
         p.numerics.steps_per_cycle = 800;
+        p.numerics.acceleration = Acceleration::Shooting;
         let shot = run(&p);
         assert_eq!(shot.status.solver, Acceleration::Shooting, "{thorax:?}");
         assert!(shot.status.converged && shot.status.periodic_residual <= 1e-7);
@@ -246,10 +247,13 @@ fn a_mirrored_monodromy_matches_the_exact_one_on_the_orbit() {
 /// from the reported periodic state returns to it within the tolerance,
 /// has the same L̄ and P̄ (to the steps' Newton tolerance) and the same
 /// multipliers; and they agree with `shooting` as closely, with fewer
-/// Jacobians (538 against 737 on the benchmark).
+/// Jacobians (538 against 737 on the benchmark). `half-period` is the
+/// default solver.
 #[test]
 fn the_half_period_search_reports_what_a_full_cycle_gives() {
     let mut p = benchmark(ThoraxModel::Compliant);
+    assert_eq!(p.numerics.acceleration, Acceleration::HalfPeriod);
+    p.numerics.acceleration = Acceleration::Shooting;
     let shot = run(&p);
     p.numerics.acceleration = Acceleration::HalfPeriod;
     let r = run(&p);
@@ -391,25 +395,40 @@ fn rigid_benchmark_is_stable_with_a_neutral_in_plane_pair() {
 
 /// A warm start from a neighbour's periodic state (k_α 2 % away) reaches
 /// the same orbit as a cold start, in fewer cycles.
-/// The iteration target: the default (cold) search of the benchmark
-/// takes at most 2 Newton iterations per Newmark step on average, and it
-/// builds two monodromies (one to steer, one on the orbit for its
-/// stability, whose second half reflects its first; docs/speed.md): 6 780
-/// iterations over 3 600 steps and 737 Jacobians when measured (938 with
-/// both monodromies built step by step).
+/// The iteration target: a cold search of the benchmark takes at most 2
+/// Newton iterations per Newmark step on average. `shooting` builds two
+/// monodromies (one to steer, one on the orbit for its stability, whose
+/// second half reflects its first; docs/speed.md): 6 780 iterations over
+/// 3 600 steps and 737 Jacobians when measured (938 with both monodromies
+/// built step by step). `half-period` (the default) builds both on half
+/// cycles: 3 414 iterations over 2 000 steps and 538 Jacobians.
 #[test]
 fn cold_benchmark_takes_at_most_two_newton_iterations_per_step() {
-    let r = run(&benchmark(ThoraxModel::Compliant));
-    assert_eq!(r.status.refined_from, None);
-    let s = &r.stats;
-    let per_step = s.newton_iterations as f64 / s.steps as f64;
-    eprintln!("{s:?}: {per_step:.3} iterations per step");
-    assert!(per_step <= 2.0, "{per_step}");
-    // A steering monodromy cycle of 401 tangents and the orbit's own of 200
-    // (its second half mirrored), plus the few step matrices the other
-    // cycles rebuild.
-    assert!((601..900).contains(&s.jacobians), "{}", s.jacobians);
-    assert!(r.stability.monodromy_offset <= flapopt::integrate::periodic::FLOQUET_OFFSET);
+    // (solver, Jacobians measured): a count above 1.25× the measured one
+    // means the search took another path.
+    for (solver, measured) in [
+        (Acceleration::Shooting, 737),
+        (Acceleration::HalfPeriod, 538),
+    ] {
+        let mut p = benchmark(ThoraxModel::Compliant);
+        p.numerics.acceleration = solver;
+        let r = run(&p);
+        assert_eq!(r.status.solver, solver);
+        assert_eq!(r.status.refined_from, None);
+        let s = &r.stats;
+        let per_step = s.newton_iterations as f64 / s.steps as f64;
+        eprintln!("{solver:?} {s:?}: {per_step:.3} iterations per step");
+        assert!(per_step <= 2.0, "{per_step}");
+        // The steering and the orbit's monodromy cycles' tangents, plus the
+        // few step matrices the other cycles rebuild.
+        let cap = measured * 5 / 4;
+        assert!(
+            (measured * 4 / 5..cap).contains(&s.jacobians),
+            "{solver:?}: {}",
+            s.jacobians
+        );
+        assert!(r.stability.monodromy_offset <= flapopt::integrate::periodic::FLOQUET_OFFSET);
+    }
 }
 
 #[test]

@@ -7,7 +7,7 @@
 //! the same Newmark steps (only the start state of each cycle differs; the
 //! shooting's predictor cycles excepted, see below):
 //!
-//! - `shooting` (default): Newton's method on G(X) = Φ(X) − X with the
+//! - `shooting`: Newton's method on G(X) = Φ(X) − X with the
 //!   monodromy matrix M = ∂Φ/∂X from tangent propagation
 //!   ([`super::cycle::run`] with [`super::cycle::Options::with_monodromy`]):
 //!   (M − I) ΔX = −G(X). [`PREDICTOR_CYCLES`] cycles from rest predict X,
@@ -41,7 +41,7 @@
 //!   reported stability is that of the converged orbit to that distance; a
 //!   cycle on a symmetric orbit takes its second half's partial derivatives
 //!   from its first half mirrored ([`MIRROR_LIMIT`]).
-//! - `half-period`: where the equations have the half-period symmetry
+//! - `half-period` (default): where the equations have the half-period symmetry
 //!   ([`Dynamics::half_period_reflection`], R) and a cycle an even number
 //!   of steps, `shooting` that first solves the half-period map
 //!   Ψ(X) = R X(T/2) = X instead, by the same Newton iteration on half
