@@ -52,7 +52,7 @@
 //!
 //! Newton starts from the default solver's periodic orbit at the file's
 //! steps ([`flapopt::simulate`], its final cycle interpolated linearly),
-//! and stops when the scaled correction is below 1e-10. Each iteration
+//! and stops when the scaled correction is below 1e-7. Each iteration
 //! costs N·m residuals and tangents. The cycle means L̄ and P̄ are the Gauss
 //! sums Σ_ij h b_j L(t_ij) / T of the same points.
 //!
@@ -60,7 +60,11 @@
 //!
 //! Newmark shooting at N = 400 … 12 800 steps per cycle from the same
 //! periodic state ([`steady_state_from`], the file's solver) against
-//! collocation with m = 3 and 4 on uniform meshes: the largest multiplier
+//! collocation with m = 3 and 4 on uniform meshes of N intervals per
+//! period, over the whole period and (`coll. T/2`) over its first half
+//! with the end condition x(T/2) = R̂ x(0) of the half-period symmetry
+//! ([`Dynamics::half_period_reflection`], R̂ = diag(R, R)), whose full-cycle
+//! monodromy is (R̂ M_h)², M_h the half period's product: the largest multiplier
 //! (in-plane pair excluded), L̄, P̄, the wall time (median of the
 //! repetitions), the tangent evaluations and the iterations (Newmark: the
 //! shooting's cycles; collocation: Newton's iterations).
@@ -150,12 +154,18 @@ struct Solved {
     tangents: usize,
 }
 
-/// Gauss collocation on a uniform mesh of `n` intervals over one period.
+/// Gauss collocation on a uniform mesh over one period, or over its first
+/// half for a symmetric orbit.
 struct Collocation<'a> {
     model: &'a Model,
     tab: Tableau,
+    /// The intervals solved (half the mesh's on the half period).
     n: usize,
     h: f64,
+    /// The end condition x_n = P x_0: P = I over the period, the reflection
+    /// R̂ = diag(R, R) over the half period (x(T/2) = R̂ x(0)).
+    mirror: DMatrix<f64>,
+    half: bool,
     a2: DMatrix<f64>,
     /// (bᵀA)_l.
     ba: Vec<f64>,
@@ -165,7 +175,9 @@ struct Collocation<'a> {
 type Point = (DofVec, DofVec, DofVec);
 
 impl<'a> Collocation<'a> {
-    fn new(model: &'a Model, m: usize, n: usize) -> Self {
+    /// m points per interval, `n` intervals per period; `half`: the
+    /// symmetric orbit on the half period ([`Dynamics::half_period_reflection`]).
+    fn new(model: &'a Model, m: usize, n: usize, half: bool) -> Self {
         assert!(
             !model.pinned(),
             "the study treats compliant thoraxes (every coordinate free)"
@@ -175,11 +187,21 @@ impl<'a> Collocation<'a> {
         let ba = (0..m)
             .map(|l| (0..m).map(|j| tab.b[j] * tab.a[(j, l)]).sum())
             .collect();
+        let mirror = match (half, model.half_period_reflection()) {
+            (true, Some(r)) => DMatrix::from_diagonal(&DVector::from_iterator(
+                NX,
+                r.iter().chain(r.iter()).copied(),
+            )),
+            (true, None) => panic!("the equations have no half-period symmetry"),
+            (false, _) => DMatrix::identity(NX, NX),
+        };
         Collocation {
             model,
             h: model.period() / n as f64,
             tab,
-            n,
+            n: if half { n / 2 } else { n },
+            mirror,
+            half,
             a2,
             ba,
         }
@@ -213,7 +235,8 @@ impl<'a> Collocation<'a> {
     }
 
     /// One Newton step on all the collocation equations; returns the
-    /// updated orbit, the scaled size of the correction and M.
+    /// updated orbit, the scaled size of the correction and the full
+    /// cycle's monodromy at the orbit it started from.
     fn newton_step(&self, o: &Orbit, tangents: &mut usize) -> Option<(Orbit, f64, DMatrix<f64>)> {
         let (m, h, nm) = (self.m(), self.h, NDOF * self.m());
         let mut lin = Vec::with_capacity(self.n);
@@ -257,7 +280,11 @@ impl<'a> Collocation<'a> {
             e.view_mut((0, NDOF), (NDOF, NDOF)).fill_with_identity();
             e.view_mut((0, NDOF), (NDOF, NDOF)).scale_mut(h);
             let zm = DMatrix::from_column_slice(nm, 1, z.as_slice());
-            let next = &o.x[(i + 1) % self.n];
+            let next = if i + 1 == self.n {
+                &self.mirror * &o.x[0]
+            } else {
+                o.x[i + 1].clone()
+            };
             let r = &e * &o.x[i]
                 + g(&DMatrix::from_column_slice(nm, 1, o.a[i].as_slice())).column(0)
                 - g(&zm).column(0)
@@ -269,7 +296,7 @@ impl<'a> Collocation<'a> {
             mono = t * mono;
             acc = t * acc + r;
         }
-        let mut dx = (DMatrix::identity(NX, NX) - &mono).lu().solve(&acc)?;
+        let mut dx = (&self.mirror - &mono).lu().solve(&acc)?;
         let scale = Scale::of(self.model);
         let (mut next, mut size) = (o.clone(), 0.0_f64);
         for (i, (t, r, y, z)) in lin.iter().enumerate() {
@@ -285,7 +312,11 @@ impl<'a> Collocation<'a> {
             next.a[i] += da;
             dx = t * dx + r;
         }
-        size.is_finite().then_some((next, size, mono))
+        // The full cycle: (R̂ M_h)² on the half period (the second half is
+        // the first reflected).
+        let once = &self.mirror * mono;
+        let full = if self.half { &once * &once } else { once };
+        size.is_finite().then_some((next, size, full))
     }
 
     /// Newton to a scaled correction below `tol` (at most 15 iterations).
@@ -461,23 +492,26 @@ fn main() {
                 Err(e) => println!("  Newmark       N = {steps:<6}  fails: {e:?}"),
             }
         }
-        for m in [3, 4] {
-            for n in [50, 100, 200, 400] {
-                let c = Collocation::new(&model, m, n);
-                let (ms, got) = timed(reps, || c.solve(c.start(&states, dt), 1e-7));
-                match got {
-                    Some(s) => {
-                        let mu =
-                            analyse(&Scale::of(&model).monodromy(&s.monodromy)).max_floquet_modulus;
-                        let (lift, power) = c.means(&s.orbit);
-                        println!(
-                            "  collocation   m {m}, N {n:<4} {mu:.5}  {lift:.10e}  {power:.10e}  {ms:>6.0}  {:>8}  {:>6}",
-                            s.tangents, s.iterations
-                        );
+        for half in [false, true] {
+            let method = if half { "coll. T/2" } else { "collocation" };
+            for m in [3, 4] {
+                for n in [50, 100, 200, 400] {
+                    let c = Collocation::new(&model, m, n, half);
+                    let (ms, got) = timed(reps, || c.solve(c.start(&states, dt), 1e-7));
+                    match got {
+                        Some(s) => {
+                            let mu = analyse(&Scale::of(&model).monodromy(&s.monodromy))
+                                .max_floquet_modulus;
+                            let (lift, power) = c.means(&s.orbit);
+                            println!(
+                                "  {method:<13} m {m}, N {n:<4} {mu:.5}  {lift:.10e}  {power:.10e}  {ms:>6.0}  {:>8}  {:>6}",
+                                s.tangents, s.iterations
+                            );
+                        }
+                        None => println!(
+                            "  {method:<13} m {m}, N {n:<4} Newton fails from the default orbit"
+                        ),
                     }
-                    None => println!(
-                        "  collocation   m {m}, N {n:<4} Newton fails from the default orbit"
-                    ),
                 }
             }
         }
