@@ -111,7 +111,7 @@ mod error;
 pub use design::{
     simulate_with_gradient, Constraint, DesignError, DesignVariable, EvalError, Gradient,
     GradientError, Objective, OptimizeSpec, PowerMeasure, Quantities, RunChoice, Scale,
-    VariableSpec, Vehicle, WingDesign,
+    UnresolvedVerdict, VariableSpec, Vehicle, WingDesign,
 };
 pub use error::Error;
 pub use optimize::{

@@ -136,7 +136,7 @@ fn one_axis_rows_equal_simulate_and_plots_decode() {
         "index,amplitude_deg,mean_lift_n,mean_power_w,mean_positive_power_w,\
          lift_per_power_n_per_w,phi_w_amplitude_deg,alpha_amplitude_deg,\
          tip_twist_amplitude_deg,tip_bending_amplitude_deg,phase_lag_deg,cycles,steps_per_cycle,\
-         max_floquet_modulus,stable,error"
+         max_floquet_modulus,stable,max_floquet_modulus_error,verdict_resolved,error"
     );
     assert_eq!(rows.len(), 3);
     let index: Vec<&str> = rows.iter().map(|r| r[0].as_str()).collect();

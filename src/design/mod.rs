@@ -12,6 +12,6 @@ pub use gradient::{
 };
 pub use problem::{Constraint, DesignError, DriverPeaks, EvalError, RunChoice, WingDesign};
 pub use spec::{
-    DesignVariable, Objective, OptimizeSpec, PowerMeasure, Scale, VariableSpec, Vehicle,
-    BUDGET_RULE, INTEGER_RULES, SEED_RULE,
+    DesignVariable, Objective, OptimizeSpec, PowerMeasure, Scale, UnresolvedVerdict,
+    VariableSpec, Vehicle, BUDGET_RULE, INTEGER_RULES, SEED_RULE,
 };

@@ -10,10 +10,12 @@ use std::sync::Mutex;
 
 use serde::Serialize;
 
-use super::spec::{DesignVariable, OptimizeSpec, PowerMeasure, VariableSpec, Vehicle};
+use super::spec::{
+    DesignVariable, OptimizeSpec, PowerMeasure, UnresolvedVerdict, VariableSpec, Vehicle,
+};
 use crate::optimize::{ConstrainedProblem, Evaluation, Method, Settings};
 use crate::params::{Params, ThoraxModel};
-use crate::simulate::{simulate, SimError, SimResult, TimeSeries};
+use crate::simulate::{simulate, SimError, SimResult, Stability, TimeSeries};
 
 /// Why a design problem could not be set up (one line).
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
@@ -76,6 +78,23 @@ pub enum EvalError {
     NoFinalCycle {
         /// The constraint's key.
         constraint: &'static str,
+    },
+    /// `require_stable` on an orbit without Floquet multipliers.
+    #[error("require_stable: no Floquet multipliers (the monodromy could not be decomposed)")]
+    NoMultipliers,
+    /// `require_stable` on a verdict whose margin stays within its error
+    /// after the refinements, with `optimize.unresolved_verdict =
+    /// "infeasible"`.
+    #[error(
+        "require_stable: verdict unresolved, largest |mu| {modulus:.4} ± {error:.2e} at          {steps} steps per cycle (optimize.unresolved_verdict = \"infeasible\")"
+    )]
+    UnresolvedVerdict {
+        /// The finest largest multiplier.
+        modulus: f64,
+        /// Its error estimate (NaN where a refinement failed before one).
+        error: f64,
+        /// The steps per cycle it was computed at.
+        steps: usize,
     },
 }
 
@@ -179,7 +198,8 @@ impl Constraint {
             Constraint::MaxDriverTorqueNm(l) => peaks().map_or(f64::NAN, |p| 1.0 - p.torque_nm / l),
             Constraint::MaxDriverPowerW(l) => peaks().map_or(f64::NAN, |p| 1.0 - p.power_w / l),
             // An unresolved verdict (its margin within its error after
-            // the refinements, `simulate::refine_verdict`) is infeasible.
+            // the refinements, `simulate::refine_verdict`) has no value
+            // here: [`WingDesign::assess`] applies `optimize.unresolved_verdict`.
             Constraint::MaxFloquetModulus(_) if !r.stability.resolved => f64::NAN,
             Constraint::MaxFloquetModulus(l) => 1.0 - r.stability.max_floquet_modulus / l,
         }
@@ -242,6 +262,7 @@ pub struct WingDesign {
     variables: Vec<(DesignVariable, VariableSpec)>,
     power: PowerMeasure,
     constraints: Vec<Constraint>,
+    unresolved: UnresolvedVerdict,
     /// Results by the bits of x (final cycles dropped), for the outputs.
     results: Mutex<HashMap<Vec<u64>, SimResult>>,
     /// What was changed from the file to make the problem well posed
@@ -355,6 +376,7 @@ impl WingDesign {
             variables,
             power: spec.power,
             constraints,
+            unresolved: spec.unresolved_verdict,
             results: Mutex::new(HashMap::new()),
             notices,
         })
@@ -461,19 +483,43 @@ impl WingDesign {
                 lift: r.mean_lift_n,
             });
         }
-        let constraints: Vec<f64> = self.constraints.iter().map(|c| c.value(r, power)).collect();
-        if let Some((c, _)) = self
-            .constraints
-            .iter()
-            .zip(&constraints)
-            .find(|(_, g)| !g.is_finite())
-        {
-            return Err(EvalError::NoFinalCycle { constraint: c.name() });
+        let mut constraints = Vec::with_capacity(self.constraints.len());
+        for c in &self.constraints {
+            let g = match *c {
+                Constraint::MaxFloquetModulus(l) => self.stability_value(&r.stability, l)?,
+                _ => c.value(r, power),
+            };
+            if !g.is_finite() {
+                return Err(EvalError::NoFinalCycle { constraint: c.name() });
+            }
+            constraints.push(g);
         }
         Ok(Evaluation {
             objective,
             constraints,
         })
+    }
+}
+
+impl WingDesign {
+    /// `require_stable`'s g = 1 − |μ|max/limit, with an unresolved verdict
+    /// taken as `optimize.unresolved_verdict` says.
+    fn stability_value(&self, s: &Stability, limit: f64) -> Result<f64, EvalError> {
+        let modulus = s.max_floquet_modulus;
+        if s.multipliers.is_empty() || !modulus.is_finite() {
+            return Err(EvalError::NoMultipliers);
+        }
+        let g = 1.0 - modulus / limit;
+        match self.unresolved {
+            _ if s.resolved => Ok(g),
+            UnresolvedVerdict::Infeasible => Err(EvalError::UnresolvedVerdict {
+                modulus,
+                error: s.modulus_error.unwrap_or(f64::NAN),
+                steps: s.verdict_steps,
+            }),
+            UnresolvedVerdict::Finest => Ok(g),
+            UnresolvedVerdict::Stable => Ok(g.max(0.0)),
+        }
     }
 }
 
@@ -723,6 +769,65 @@ mod tests {
         .unwrap_err()
         .to_string();
         assert!(e.contains("require_stable"), "{e}");
+    }
+
+    /// `optimize.unresolved_verdict`: an unresolved verdict is infeasible
+    /// with its figures as the reason (the default), decided by the finest
+    /// multiplier, or counted as stable; a wrong value is named with the
+    /// allowed ones.
+    #[test]
+    fn unresolved_verdict_choice() {
+        let design = |choice: &str| {
+            problem(
+                HAWKMOTH_BENCHMARK,
+                &["optimize.require_stable=true", choice],
+            )
+            .design(None)
+            .unwrap()
+        };
+        let mut r = crate::report::fixtures::tests::sample_result();
+        r.stability.max_floquet_modulus = 1.02;
+        r.stability.modulus_error = Some(0.05);
+        r.stability.verdict_steps = 3200;
+        r.stability.resolved = false;
+        let e = design("optimize.require_stable=true").assess(&r).unwrap_err();
+        assert_eq!(
+            e,
+            EvalError::UnresolvedVerdict {
+                modulus: 1.02,
+                error: 0.05,
+                steps: 3200
+            }
+        );
+        assert!(e.to_string().contains("1.0200 ± 5.00e-2 at 3200"), "{e}");
+        let g = |choice: &str| design(choice).assess(&r).unwrap().constraints[1];
+        assert_eq!(
+            design("optimize.unresolved_verdict=infeasible").assess(&r).unwrap_err(),
+            e
+        );
+        assert!((g("optimize.unresolved_verdict=finest") + 0.02).abs() < 1e-12);
+        assert_eq!(g("optimize.unresolved_verdict=stable"), 0.0);
+        r.stability.max_floquet_modulus = 0.97;
+        assert!((g("optimize.unresolved_verdict=stable") - 0.03).abs() < 1e-12);
+        // A resolved verdict is the same under every choice.
+        r.stability.resolved = true;
+        assert!((g("optimize.require_stable=true") - 0.03).abs() < 1e-12);
+        r.stability.multipliers.clear();
+        assert_eq!(
+            design("optimize.unresolved_verdict=stable").assess(&r).unwrap_err(),
+            EvalError::NoMultipliers
+        );
+        let e = ProblemFile::from_toml(
+            HAWKMOTH_BENCHMARK,
+            "t",
+            &parse_overrides(&["optimize.unresolved_verdict=maybe"]).unwrap(),
+        )
+        .unwrap_err()
+        .to_string();
+        assert!(
+            e.contains("optimize.unresolved_verdict: unknown variant `maybe`, expected one of `infeasible`, `finest`, `stable`"),
+            "{e}"
+        );
     }
 
     #[test]

@@ -40,6 +40,10 @@ pub struct OptimizeSpec {
     /// multiplier, in-plane pair excluded, ≤ 1).
     #[serde(default, skip_serializing_if = "std::ops::Not::not")]
     pub require_stable: bool,
+    /// What `require_stable` makes of a verdict left unresolved by its
+    /// refinements (docs/numerics.md, *The verdict's error*).
+    #[serde(default, skip_serializing_if = "UnresolvedVerdict::is_default")]
+    pub unresolved_verdict: UnresolvedVerdict,
     /// The optimizer; the optimizer's default when absent.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub method: Option<crate::optimize::Method>,
@@ -68,6 +72,7 @@ impl OptimizeSpec {
             max_driver_torque_nm: None,
             max_driver_power_w: None,
             require_stable: false,
+            unresolved_verdict: UnresolvedVerdict::default(),
             method: None,
             budget: None,
             seed: None,
@@ -84,6 +89,29 @@ pub enum Objective {
     /// Maximise PL = L̄ / P.
     #[default]
     LiftPerPower,
+}
+
+/// What `require_stable` makes of a verdict whose margin | |μ| − 1 | stays
+/// within its error estimate after the refinements of the step
+/// (`optimize.unresolved_verdict`; `stability.resolved` false).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum UnresolvedVerdict {
+    /// The design is infeasible, with the verdict and its error as the
+    /// reason.
+    #[default]
+    Infeasible,
+    /// The finest multiplier decides, as for a resolved verdict:
+    /// g = 1 − |μ|.
+    Finest,
+    /// The design counts as stable: g = max(1 − |μ|, 0).
+    Stable,
+}
+
+impl UnresolvedVerdict {
+    fn is_default(&self) -> bool {
+        *self == UnresolvedVerdict::default()
+    }
 }
 
 /// Which mean power divides the lift in PL (`optimize.power`).

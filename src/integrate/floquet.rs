@@ -154,19 +154,29 @@ fn in_plane_share(v: &DVector<Complex<f64>>) -> f64 {
     }
 }
 
+/// The multipliers μ of the scaled monodromy matrix `m` (X = (w, ẇ), rates
+/// over 2πf and u over R, [`super::state::Scale::monodromy`]), by
+/// decreasing |μ|, each with its normalised eigenvector (inverse
+/// iteration; zero where the shifted system cannot be solved). Its squared
+/// entries are the shares of the coordinates in the mode, which tell which
+/// coordinate carries a multiplier (docs/numerics.md, *The verdict's
+/// convergence*). `None` when the eigenvalues cannot be computed.
+pub fn eigenpairs(m: &DMatrix<f64>) -> Option<Vec<(Complex<f64>, DVector<Complex<f64>>)>> {
+    let mut mu = crate::linalg::eigenvalues(m)?;
+    mu.sort_by(|a, b| b.norm().total_cmp(&a.norm()));
+    let mc = m.map(|v| Complex::new(v, 0.0));
+    Some(mu.into_iter().map(|l| (l, eigenvector(&mc, l))).collect())
+}
+
 /// Floquet analysis of the scaled monodromy matrix `m` (X = (w, ẇ)); the
 /// default (no multipliers, not stable) when its eigenvalues cannot be
 /// computed (a non-finite entry, or no convergence).
 pub fn analyse(m: &DMatrix<f64>) -> Stability {
-    let Some(mut mu) = crate::linalg::eigenvalues(m) else {
+    let Some(pairs) = eigenpairs(m) else {
         return Stability::default();
     };
-    mu.sort_by(|a, b| b.norm().total_cmp(&a.norm()));
-    let mc = m.map(|v| Complex::new(v, 0.0));
-    let shares: Vec<f64> = mu
-        .iter()
-        .map(|&l| in_plane_share(&eigenvector(&mc, l)))
-        .collect();
+    let (mu, shares): (Vec<Complex<f64>>, Vec<f64>) =
+        pairs.iter().map(|(l, v)| (*l, in_plane_share(v))).unzip();
     let first = (0..mu.len())
         .max_by(|&a, &b| shares[a].total_cmp(&shares[b]))
         .unwrap_or(0);

@@ -358,13 +358,14 @@ pub fn optimize_text(origin: &str, report: &OptimizeReport<'_>) -> String {
         if let Some(r) = &p.result {
             let _ = writeln!(
                 t,
-                "    L̄ {}, P̄ {}, P̄₊ {}, PL {}; orbit {} (largest Floquet |μ| {:.3})",
+                "    L̄ {}, P̄ {}, P̄₊ {}, PL {}; orbit {} (largest Floquet |μ| {:.3}{})",
                 qty(r.mean_lift_n, "N"),
                 qty(r.mean_power_w, "W"),
                 qty(r.mean_positive_power_w, "W"),
                 qty(p.lift_per_power_n_per_w.unwrap_or(f64::NAN), "N/W"),
                 r.stability.verdict(),
-                r.stability.max_floquet_modulus
+                r.stability.max_floquet_modulus,
+                super::simulate::modulus_error_text(&r.stability)
             );
         }
         if let (false, Some(v)) = (p.feasible, p.violation) {
@@ -537,7 +538,7 @@ mod tests {
         assert_eq!(
             lines[0],
             "index,k_alpha_nm_per_rad,k_phi_nm_per_rad,amplitude_deg,mean_lift_n,mean_power_w,\
-             mean_positive_power_w,lift_per_power_n_per_w,stable,g_min_lift_n,feasible,failure"
+             mean_positive_power_w,lift_per_power_n_per_w,stable,max_floquet_modulus,max_floquet_modulus_error,verdict_resolved,g_min_lift_n,feasible,failure"
         );
         assert_eq!(lines.len(), 9);
         assert!(lines[1].starts_with("0,0.0001,0.3"), "{}", lines[1]);

@@ -46,6 +46,19 @@ pub fn write_simulate_outputs(
     Ok(vec![summary, series])
 }
 
+/// " ± error at N steps per cycle" (", UNRESOLVED" after it where the
+/// margin is within the error) where the verdict was refined; empty
+/// elsewhere.
+pub fn modulus_error_text(st: &crate::simulate::Stability) -> String {
+    st.modulus_error.map_or(String::new(), |e| {
+        format!(
+            " ± {e:.2e} at {} steps per cycle{}",
+            st.verdict_steps,
+            if st.resolved { "" } else { ", UNRESOLVED" }
+        )
+    })
+}
+
 /// The human summary of one simulation.
 pub fn simulate_text(origin: &str, r: &SimResult) -> String {
     let a = &r.amplitude_deg;
@@ -113,13 +126,7 @@ pub fn simulate_text(origin: &str, r: &SimResult) -> String {
         let _ = writeln!(t, "  SUSPECT                   {v}");
     }
     let st = &r.stability;
-    let error = st.modulus_error.map_or(String::new(), |e| {
-        format!(
-            " ± {e:.2e} at {} steps per cycle{}",
-            st.verdict_steps,
-            if st.resolved { "" } else { ", UNRESOLVED" }
-        )
-    });
+    let error = modulus_error_text(st);
     let _ = writeln!(
         t,
         "  stability                 {} (largest Floquet multiplier |μ| {:.4}{error}; in-plane u pair |μ| {:.6}, excluded)",

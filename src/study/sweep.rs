@@ -34,7 +34,7 @@ impl Quantity {
 }
 
 /// What every point reports, in CSV column order.
-pub const QUANTITIES: [Quantity; 13] = [
+pub const QUANTITIES: [Quantity; 15] = [
     Quantity {
         column: "mean_lift_n",
         symbol: "L̄",
@@ -138,6 +138,22 @@ pub const QUANTITIES: [Quantity; 13] = [
         unit: "",
         plotted: false,
         get: |r| f64::from(u8::from(r.stability.stable)),
+    },
+    Quantity {
+        column: "max_floquet_modulus_error",
+        symbol: "±|μ|",
+        name: "error estimate of the largest Floquet multiplier (NaN where its margin is beyond the refinement band)",
+        unit: "",
+        plotted: false,
+        get: |r| r.stability.modulus_error.unwrap_or(f64::NAN),
+    },
+    Quantity {
+        column: "verdict_resolved",
+        symbol: "resolved",
+        name: "the verdict's margin exceeds its error (1) or not (0)",
+        unit: "",
+        plotted: false,
+        get: |r| f64::from(u8::from(r.stability.resolved)),
     },
 ];
 

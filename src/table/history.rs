@@ -20,6 +20,9 @@ pub fn history_header(design: &WingDesign) -> Vec<String> {
             "mean_positive_power_w",
             "lift_per_power_n_per_w",
             "stable",
+            "max_floquet_modulus",
+            "max_floquet_modulus_error",
+            "verdict_resolved",
         ]
         .map(String::from),
     );
@@ -35,7 +38,9 @@ pub fn history_header(design: &WingDesign) -> Vec<String> {
 
 /// One row of `history.csv`: index, variables in physical units, the
 /// simulation's means (empty when it failed), PL with the problem's power
-/// measure, whether the orbit is stable (Floquet), the normalised constraints, feasibility and the failure reason.
+/// measure, the Floquet verdict (stable, the largest multiplier, its error
+/// estimate, empty where none was made, and whether it is resolved), the
+/// normalised constraints, feasibility and the failure reason.
 pub fn history_row(
     design: &WingDesign,
     index: usize,
@@ -51,10 +56,11 @@ pub fn history_row(
     row.push(cell(r.as_ref().map(|r| r.mean_positive_power_w)));
     let eval = outcome.as_ref().ok();
     row.push(cell(eval.map(|e| e.objective)));
-    row.push(
-        r.as_ref()
-            .map_or_else(String::new, |r| r.stability.stable.to_string()),
-    );
+    let st = r.as_ref().map(|r| &r.stability);
+    row.push(st.map_or_else(String::new, |s| s.stable.to_string()));
+    row.push(cell(st.map(|s| s.max_floquet_modulus)));
+    row.push(st.and_then(|s| s.modulus_error).map_or_else(String::new, |e| e.to_string()));
+    row.push(st.map_or_else(String::new, |s| s.resolved.to_string()));
     row.extend(
         (0..design.constraints().len())
             .map(|k| cell(eval.and_then(|e| e.constraints.get(k).copied()))),

@@ -384,9 +384,9 @@ mod tests {
             "index,amplitude_deg,mean_lift_n,mean_power_w,mean_positive_power_w,\
              lift_per_power_n_per_w,phi_w_amplitude_deg,alpha_amplitude_deg,\
              tip_twist_amplitude_deg,tip_bending_amplitude_deg,phase_lag_deg,cycles,steps_per_cycle,\
-             max_floquet_modulus,stable,error"
+             max_floquet_modulus,stable,max_floquet_modulus_error,verdict_resolved,error"
         );
-        assert_eq!(lines[1], "0,30,,,,,,,,,,,,,,\"simulation diverged, badly\"");
+        assert_eq!(lines[1], "0,30,,,,,,,,,,,,,,,,\"simulation diverged, badly\"");
         assert!(lines[2].starts_with("1,45,0.001,0.101,"));
         assert_eq!(table.failed(), 1);
         assert_eq!(
