@@ -10,6 +10,9 @@
 //! Richardson estimate of |μ|. `-- diagnose FILE K_ALPHA K_PHI AMPLITUDE`
 //! does the same at one design of `problems/FILE.toml`.
 //!
+//! `-- converge FILE K_ALPHA K_PHI AMPLITUDE` prints the levels and the
+//! step-converged value of one design.
+//!
 //! `cargo run --release --example verdict_study -- target [PER_BOX]` takes
 //! PER_BOX (20) designs uniform in the unit box of each shipped file's
 //! `[optimize.variables]` (seeded), and compares the verdict `simulate`
@@ -113,7 +116,10 @@ fn diagnose(name: &str, file: &str, design: [f64; 3]) {
         let model = Model::new(&p).expect("valid");
         let f = p.drive.frequency_hz;
         let modes = modes_at_rest(&model).unwrap_or_default();
-        println!("  ζ_s {:.1} %; modes at rest (in vacuo) ω/2πf:", zeta * 100.0);
+        println!(
+            "  ζ_s {:.1} %; modes at rest (in vacuo) ω/2πf:",
+            zeta * 100.0
+        );
         for m in &modes {
             println!(
                 "    {:>8.3} ({} {:.0} %), ωΔt at 400 steps {:.3}",
@@ -157,9 +163,9 @@ fn diagnose(name: &str, file: &str, design: [f64; 3]) {
             }
         }
         match richardson(&moduli) {
-            Some((order, limit)) => println!(
-                "    observed order {order:.2} (last three), Richardson |μ| {limit:.4}"
-            ),
+            Some((order, limit)) => {
+                println!("    observed order {order:.2} (last three), Richardson |μ| {limit:.4}")
+            }
             None => println!("    no monotone convergence over the last three"),
         }
     }
@@ -185,15 +191,33 @@ fn converged(p: &Params) -> (Option<(usize, f64)>, Vec<String>) {
     let (mut levels, mut text, mut from) = (Vec::new(), Vec::new(), None);
     for k in 0..5 {
         let steps = n0 << k;
-        let Some((l, start)) = orbit(&model, p, steps, from.as_ref()) else {
-            // A failed step at the file's steps (which `simulate` answers
-            // by refining): the next level.
-            text.push(format!("{steps}: none"));
-            continue;
-        };
-        text.push(format!("{steps}: {:.4}", l.modulus));
-        levels.push((steps, l.modulus));
-        from = Some(start);
+        match orbit(&model, p, steps, from.as_ref()) {
+            Some((l, start)) => {
+                text.push(format!("{steps}: {:.4}", l.modulus));
+                levels.push((steps, l.modulus));
+                from = Some(start);
+            }
+            None => {
+                // Shooting finds no orbit: `simulate`'s fallbacks (Anderson,
+                // plain marching) at these steps, where they keep them.
+                let mut q = p.clone();
+                q.numerics.steps_per_cycle = steps;
+                match flapopt::simulate(&q) {
+                    Ok(r)
+                        if r.stats.steps_per_cycle == steps
+                            && r.stability.verdict_steps == steps =>
+                    {
+                        text.push(format!(
+                            "{steps}: {:.4} ({})",
+                            r.stability.max_floquet_modulus,
+                            r.status.solver.name()
+                        ));
+                        levels.push((steps, r.stability.max_floquet_modulus));
+                    }
+                    _ => text.push(format!("{steps}: none")),
+                }
+            }
+        }
         if let [.., (n, a), (_, b), (_, c)] = levels[..] {
             if (b - a).abs() <= 0.005 && (c - a).abs() <= 0.005 {
                 return (Some((n, c)), text);
@@ -209,7 +233,10 @@ fn target(per_box: usize) {
     for file in ["hawkmoth_benchmark", "robobee", "nano_hummingbird"] {
         let (pf, base) = load(file, None);
         let spec = pf.optimize.expect("an [optimize] section");
-        println!("{file} (ζ_s {:.1} %)", base.wing.structural_damping_ratio * 100.0);
+        println!(
+            "{file} (ζ_s {:.1} %)",
+            base.wing.structural_damping_ratio * 100.0
+        );
         println!("  design | reported (± error @ steps) | converged | levels");
         for _ in 0..per_box {
             let mut p = base.clone();
@@ -227,7 +254,8 @@ fn target(per_box: usize) {
                 format!(
                     "{:.4}{} @ {}{}",
                     s.max_floquet_modulus,
-                    s.modulus_error.map_or(String::new(), |e| format!(" ± {e:.3}")),
+                    s.modulus_error
+                        .map_or(String::new(), |e| format!(" ± {e:.3}")),
                     s.verdict_steps,
                     if s.resolved { "" } else { " unresolved" }
                 )
@@ -271,6 +299,12 @@ fn main() {
     let args: Vec<String> = std::env::args().skip(1).collect();
     match args.first().map(String::as_str) {
         Some("target") => target(args.get(1).map_or(20, |a| a.parse().expect("a count"))),
+        Some("converge") if args.len() == 5 => {
+            let x: Vec<f64> = args[2..].iter().map(|a| a.parse().expect("a number")).collect();
+            let (_, p) = load(&args[1], Some([x[0], x[1], x[2]]));
+            let (c, levels) = converged(&p);
+            println!("{}: converged {c:?}", levels.join(", "));
+        }
         Some("diagnose") if args.len() == 5 => {
             let x: Vec<f64> = args[2..].iter().map(|a| a.parse().expect("a number")).collect();
             diagnose("design", &args[1], [x[0], x[1], x[2]]);
@@ -302,6 +336,8 @@ fn main() {
                 diagnose(name, file, design);
             }
         }
-        _ => eprintln!("usage: verdict_study diagnose [FILE K_ALPHA K_PHI AMPLITUDE] | target [PER_BOX]"),
+        _ => eprintln!(
+            "usage: verdict_study diagnose [FILE K_ALPHA K_PHI AMPLITUDE] | converge FILE K_ALPHA K_PHI AMPLITUDE | target [PER_BOX]"
+        ),
     }
 }

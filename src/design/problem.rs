@@ -86,7 +86,7 @@ pub enum EvalError {
     /// after the refinements, with `optimize.unresolved_verdict =
     /// "infeasible"`.
     #[error(
-        "require_stable: verdict unresolved, largest |mu| {modulus:.4} ± {error:.2e} at          {steps} steps per cycle (optimize.unresolved_verdict = \"infeasible\")"
+        "require_stable: verdict unresolved, largest |mu| {modulus:.4} ± {error:.2e} at {steps} steps per cycle (optimize.unresolved_verdict = \"infeasible\")"
     )]
     UnresolvedVerdict {
         /// The finest largest multiplier.
@@ -800,18 +800,22 @@ mod tests {
             }
         );
         assert!(e.to_string().contains("1.0200 ± 5.00e-2 at 3200"), "{e}");
-        let g = |choice: &str| design(choice).assess(&r).unwrap().constraints[1];
+        let g = |choice: &str, r: &SimResult| design(choice).assess(r).unwrap().constraints[1];
         assert_eq!(
             design("optimize.unresolved_verdict=infeasible").assess(&r).unwrap_err(),
             e
         );
-        assert!((g("optimize.unresolved_verdict=finest") + 0.02).abs() < 1e-12);
-        assert_eq!(g("optimize.unresolved_verdict=stable"), 0.0);
+        assert!((g("optimize.unresolved_verdict=finest", &r) + 0.02).abs() < 1e-12);
+        assert_eq!(g("optimize.unresolved_verdict=stable", &r), 0.0);
         r.stability.max_floquet_modulus = 0.97;
-        assert!((g("optimize.unresolved_verdict=stable") - 0.03).abs() < 1e-12);
+        assert!((g("optimize.unresolved_verdict=stable", &r) - 0.03).abs() < 1e-12);
         // A resolved verdict is the same under every choice.
+        r.stability.max_floquet_modulus = 1.02;
         r.stability.resolved = true;
-        assert!((g("optimize.require_stable=true") - 0.03).abs() < 1e-12);
+        for choice in ["infeasible", "finest", "stable"] {
+            let choice = format!("optimize.unresolved_verdict={choice}");
+            assert!((g(&choice, &r) + 0.02).abs() < 1e-12);
+        }
         r.stability.multipliers.clear();
         assert_eq!(
             design("optimize.unresolved_verdict=stable").assess(&r).unwrap_err(),

@@ -40,9 +40,13 @@ pub struct OptimizeSpec {
     /// multiplier, in-plane pair excluded, ≤ 1).
     #[serde(default, skip_serializing_if = "std::ops::Not::not")]
     pub require_stable: bool,
-    /// What `require_stable` makes of a verdict left unresolved by its
-    /// refinements (docs/numerics.md, *The verdict's error*).
-    #[serde(default, skip_serializing_if = "UnresolvedVerdict::is_default")]
+    /// What `require_stable` makes of a verdict whose margin | |μ| − 1 |
+    /// stays within its error estimate after up to three doublings of the
+    /// steps (`stability.resolved` false; docs/numerics.md, *The verdict's
+    /// error*): "infeasible" (the design is infeasible, the verdict and its
+    /// error the reason), "finest" (the finest multiplier decides, as for a
+    /// resolved verdict) or "stable" (the design counts as stable).
+    #[serde(default)]
     pub unresolved_verdict: UnresolvedVerdict,
     /// The optimizer; the optimizer's default when absent.
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -106,12 +110,6 @@ pub enum UnresolvedVerdict {
     Finest,
     /// The design counts as stable: g = max(1 − |μ|, 0).
     Stable,
-}
-
-impl UnresolvedVerdict {
-    fn is_default(&self) -> bool {
-        *self == UnresolvedVerdict::default()
-    }
 }
 
 /// Which mean power divides the lift in PL (`optimize.power`).

@@ -154,6 +154,9 @@ fn in_plane_share(v: &DVector<Complex<f64>>) -> f64 {
     }
 }
 
+/// A multiplier μ with its eigenvector in the scaled state X = (w, ẇ).
+pub type Eigenpair = (Complex<f64>, DVector<Complex<f64>>);
+
 /// The multipliers μ of the scaled monodromy matrix `m` (X = (w, ẇ), rates
 /// over 2πf and u over R, [`super::state::Scale::monodromy`]), by
 /// decreasing |μ|, each with its normalised eigenvector (inverse
@@ -161,7 +164,7 @@ fn in_plane_share(v: &DVector<Complex<f64>>) -> f64 {
 /// entries are the shares of the coordinates in the mode, which tell which
 /// coordinate carries a multiplier (docs/numerics.md, *The verdict's
 /// convergence*). `None` when the eigenvalues cannot be computed.
-pub fn eigenpairs(m: &DMatrix<f64>) -> Option<Vec<(Complex<f64>, DVector<Complex<f64>>)>> {
+pub fn eigenpairs(m: &DMatrix<f64>) -> Option<Vec<Eigenpair>> {
     let mut mu = crate::linalg::eigenvalues(m)?;
     mu.sort_by(|a, b| b.norm().total_cmp(&a.norm()));
     let mc = m.map(|v| Complex::new(v, 0.0));
