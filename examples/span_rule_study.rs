@@ -10,21 +10,11 @@ use std::path::Path;
 
 use flapopt::params::{Params, SpanRule};
 use flapopt::problem::ProblemFile;
+use flapopt::test_models::Lcg;
 
 const POINTS: [usize; 8] = [4, 5, 6, 7, 8, 10, 12, 16];
 
 /// A 64-bit LCG in [0, 1).
-struct Lcg(u64);
-impl Lcg {
-    fn next(&mut self) -> f64 {
-        self.0 = self
-            .0
-            .wrapping_mul(6_364_136_223_846_793_005)
-            .wrapping_add(1_442_695_040_888_963_407);
-        (self.0 >> 11) as f64 / (1u64 << 53) as f64
-    }
-}
-
 fn run(p: &Params, rule: SpanRule, n: usize) -> Option<flapopt::SimResult> {
     let mut q = p.clone();
     q.numerics.span_rule = rule;
@@ -65,7 +55,7 @@ fn main() {
             let mut p = base.clone();
             if k > 0 {
                 let mut pick = |lo: f64, hi: f64, log: bool| {
-                    let u = g.next();
+                    let u = g.unit();
                     if log {
                         (lo.ln() + u * (hi.ln() - lo.ln())).exp()
                     } else {

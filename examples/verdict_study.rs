@@ -31,6 +31,7 @@ use flapopt::physics::model::Model;
 use flapopt::physics::modes::modes_at_rest;
 use flapopt::physics::{DofVec, NDOF};
 use flapopt::problem::ProblemFile;
+use flapopt::test_models::Lcg;
 use flapopt::Params;
 
 /// The largest multiplier of one orbit, in-plane pair excluded.
@@ -171,18 +172,6 @@ fn diagnose(name: &str, file: &str, design: [f64; 3]) {
     }
 }
 
-/// Uniform (in the variables' scales) designs in a file's box.
-struct Lcg(u64);
-impl Lcg {
-    fn next(&mut self) -> f64 {
-        self.0 = self
-            .0
-            .wrapping_mul(6_364_136_223_846_793_005)
-            .wrapping_add(1_442_695_040_888_963_407);
-        (self.0 >> 11) as f64 / (1u64 << 53) as f64
-    }
-}
-
 /// The step-converged largest multiplier (unchanged to 0.005 at 2N and
 /// 4N), with every level's value.
 fn converged(p: &Params) -> (Option<(usize, f64)>, Vec<String>) {
@@ -241,7 +230,7 @@ fn target(per_box: usize) {
         for _ in 0..per_box {
             let mut p = base.clone();
             for (var, vs) in &spec.variables {
-                var.set(&mut p, vs.at_unit(g.next()));
+                var.set(&mut p, vs.at_unit(g.unit()));
             }
             let tag = format!(
                 "k_α {:.4e}, k_φ {:.4e}, {:.2}°",
@@ -295,19 +284,22 @@ fn target(per_box: usize) {
     println!("{met} of {total} designs with a step-converged value are reported within 0.02 of it");
 }
 
+/// K_ALPHA K_PHI AMPLITUDE from the command line.
+fn design_args(args: &[String]) -> [f64; 3] {
+    std::array::from_fn(|i| args[i].parse().expect("a number"))
+}
+
 fn main() {
     let args: Vec<String> = std::env::args().skip(1).collect();
     match args.first().map(String::as_str) {
         Some("target") => target(args.get(1).map_or(20, |a| a.parse().expect("a count"))),
         Some("converge") if args.len() == 5 => {
-            let x: Vec<f64> = args[2..].iter().map(|a| a.parse().expect("a number")).collect();
-            let (_, p) = load(&args[1], Some([x[0], x[1], x[2]]));
+            let (_, p) = load(&args[1], Some(design_args(&args[2..])));
             let (c, levels) = converged(&p);
             println!("{}: converged {c:?}", levels.join(", "));
         }
         Some("diagnose") if args.len() == 5 => {
-            let x: Vec<f64> = args[2..].iter().map(|a| a.parse().expect("a number")).collect();
-            diagnose("design", &args[1], [x[0], x[1], x[2]]);
+            diagnose("design", &args[1], design_args(&args[2..]));
         }
         Some("diagnose") => {
             for (name, file, design) in [

@@ -120,3 +120,19 @@ impl Dynamics for Oscillators {
         1.0
     }
 }
+
+/// A small deterministic generator (64-bit LCG, Knuth's MMIX constants) of
+/// values uniform in [0, 1), for the seeded random designs of the studies.
+#[derive(Clone, Debug)]
+pub struct Lcg(pub u64);
+
+impl Lcg {
+    /// The next value in [0, 1).
+    pub fn unit(&mut self) -> f64 {
+        self.0 = self
+            .0
+            .wrapping_mul(6_364_136_223_846_793_005)
+            .wrapping_add(1_442_695_040_888_963_407);
+        (self.0 >> 11) as f64 / (1u64 << 53) as f64
+    }
+}
