@@ -88,7 +88,9 @@ class Problem:
         ``mean_power_w`` (W), ``mean_positive_power_w`` (W),
         ``lift_per_power_n_per_w`` (N/W), ``phase_lag_deg``,
         ``amplitude_phi_w_deg``, ``amplitude_alpha_deg``,
-        ``max_floquet_modulus``, ``stable`` (1.0 or 0.0) — NaN where the
+        ``max_floquet_modulus``, ``stable`` (1.0 or 0.0),
+        ``max_floquet_modulus_error`` (NaN where the verdict was not
+        refined), ``verdict_resolved`` (1.0 or 0.0) — NaN where the
         point failed — and ``failure`` (list of None or the reason),
         ``shape`` ``(ny, nx)``. ``pandas.DataFrame({k: v for k, v in
         d.items() if k != "shape"})`` makes a table of it."""

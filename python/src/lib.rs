@@ -382,7 +382,7 @@ impl Problem {
 type Column = (&'static str, fn(&SimResult) -> f64);
 
 /// The columns of a sweep besides the axes.
-const SWEPT: [Column; 9] = [
+const SWEPT: [Column; 11] = [
     ("mean_lift_n", |r| r.mean_lift_n),
     ("mean_power_w", |r| r.mean_power_w),
     ("mean_positive_power_w", |r| r.mean_positive_power_w),
@@ -392,6 +392,12 @@ const SWEPT: [Column; 9] = [
     ("amplitude_alpha_deg", |r| r.amplitude_deg.alpha),
     ("max_floquet_modulus", |r| r.stability.max_floquet_modulus),
     ("stable", |r| f64::from(u8::from(r.stability.stable))),
+    ("max_floquet_modulus_error", |r| {
+        r.stability.modulus_error.unwrap_or(f64::NAN)
+    }),
+    ("verdict_resolved", |r| {
+        f64::from(u8::from(r.stability.resolved))
+    }),
 ];
 
 /// One sweep axis: `(name, min, max, n[, "linear" | "log"])`.

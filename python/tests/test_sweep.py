@@ -7,7 +7,7 @@ def test_a_2d_sweep(small):
     d = small.sweep(x=("k_alpha_nm_per_rad", 1e-4, 3e-3, 3, "log"), y=("k_phi_nm_per_rad", 5e-3, 1.5e-2, 2))
     assert d["shape"] == (2, 3)
     ka, kp = d["k_alpha_nm_per_rad"], d["k_phi_nm_per_rad"]
-    for name in ("mean_lift_n", "mean_power_w", "lift_per_power_n_per_w", "max_floquet_modulus", "stable"):
+    for name in ("mean_lift_n", "mean_power_w", "lift_per_power_n_per_w", "max_floquet_modulus", "stable", "max_floquet_modulus_error", "verdict_resolved"):
         assert d[name].shape == (6,) and d[name].dtype == np.float64, name
     assert len(d["failure"]) == 6
     # x varies fastest; the ends are exactly min and max, log-spaced between.
