@@ -54,7 +54,7 @@ fn analytic_gradients_match_central_differences() {
                     a.problem.name
                 );
             }
-            for (row, drow) in g.constraints.iter().zip(&dg) {
+            for (row, drow) in g.constraints.iter().flatten().zip(&dg) {
                 let scale = row.iter().fold(1.0_f64, |m, v| m.max(v.abs()));
                 for (e, d) in row.iter().zip(drow) {
                     worst = worst.max((e - d).abs() / scale);
@@ -88,7 +88,7 @@ fn kkt_holds_at_the_known_optima() {
         let mut cols: Vec<Vec<f64>> = Vec::new();
         for (i, gi) in e.constraints.iter().enumerate() {
             if gi.abs() <= 1e-5 {
-                cols.push(g.constraints[i].clone());
+                cols.push(g.constraints[i].clone().expect("analytic"));
             }
         }
         for j in 0..x.len() {

@@ -5,6 +5,7 @@ pub mod analysis;
 pub mod gradient;
 pub mod problem;
 pub mod spec;
+mod unit_gradient;
 
 pub use analysis::{BetterStep, OnBound, Sensitivity};
 pub use gradient::{

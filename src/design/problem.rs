@@ -5,15 +5,20 @@
 //! The optimizer sees normalised coordinates x ∈ [0, 1]ⁿ; each variable maps
 //! x linearly or logarithmically onto its [min, max].
 
-use std::collections::HashMap;
-use std::sync::Mutex;
+use std::collections::{HashMap, VecDeque};
+use std::sync::{Arc, Mutex};
 
 use serde::Serialize;
 
 use super::spec::{DesignVariable, OptimizeSpec, PowerMeasure, VariableSpec, Vehicle};
 use crate::optimize::{ConstrainedProblem, Evaluation, Method, Settings};
 use crate::params::{Params, ThoraxModel};
+use crate::integrate::cycle::Marched;
 use crate::simulate::{simulate, SimError, SimResult, TimeSeries};
+
+/// Final cycles kept for the gradient, the most recent evaluations' (the
+/// gradient of an older one simulates again).
+const KEPT_MARCHES: usize = 16;
 
 /// Why a design problem could not be set up (one line).
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
@@ -71,6 +76,9 @@ pub enum EvalError {
         /// The mean lift (N).
         lift: f64,
     },
+    /// The exact gradient could not be formed at a periodic state.
+    #[error("no gradient: {0}")]
+    Gradient(#[from] super::gradient::GradientError),
     /// A driver-peak constraint on a result without its final cycle.
     #[error("constraint {constraint} has no value (no final cycle)")]
     NoFinalCycle {
@@ -244,6 +252,8 @@ pub struct WingDesign {
     constraints: Vec<Constraint>,
     /// Results by the bits of x (final cycles dropped), for the outputs.
     results: Mutex<HashMap<Vec<u64>, SimResult>>,
+    /// The final cycles of the latest evaluations, by the bits of x.
+    marches: Mutex<VecDeque<(Vec<u64>, Arc<Marched>)>>,
     /// What was changed from the file to make the problem well posed
     /// (one line each, for stderr).
     notices: Vec<String>,
@@ -356,6 +366,7 @@ impl WingDesign {
             power: spec.power,
             constraints,
             results: Mutex::new(HashMap::new()),
+            marches: Mutex::new(VecDeque::new()),
             notices,
         })
     }
@@ -437,6 +448,13 @@ impl WingDesign {
     /// as if `x` had been evaluated here.
     pub fn remember(&self, x: &[f64], result: SimResult) {
         self.lock().insert(key(x), result);
+    }
+
+    /// The final cycle of a recent evaluation at `x`.
+    pub(crate) fn march_at(&self, x: &[f64]) -> Option<Arc<Marched>> {
+        let k = key(x);
+        let kept = self.marches.lock().unwrap_or_else(|e| e.into_inner());
+        kept.iter().find(|(q, _)| *q == k).map(|(_, m)| m.clone())
     }
 
     fn lock(&self) -> std::sync::MutexGuard<'_, HashMap<Vec<u64>, SimResult>> {
@@ -550,9 +568,28 @@ impl ConstrainedProblem for WingDesign {
         let mut r = simulate(&self.params_at(x))?;
         let evaluation = self.assess(&r);
         r.final_cycle = TimeSeries::default();
-        r.final_march = Default::default();
+        if let Some(m) = std::mem::take(&mut r.final_march).0 {
+            let mut kept = self.marches.lock().unwrap_or_else(|e| e.into_inner());
+            if kept.len() == KEPT_MARCHES {
+                kept.pop_front();
+            }
+            kept.push_back((key(x), m));
+        }
         self.lock().insert(key(x), r);
         evaluation
+    }
+
+    /// The exact gradients of PL and of the lift, power and driver-peak
+    /// constraints ([`WingDesign::unit_gradient`]); the other constraints'
+    /// rows are `None`.
+    fn gradient(&self, x: &[f64]) -> Option<Result<crate::optimize::Gradients, EvalError>> {
+        if x.len() != self.dimension() {
+            return Some(Err(EvalError::Dimension {
+                expected: self.dimension(),
+                got: x.len(),
+            }));
+        }
+        Some(self.unit_gradient(x))
     }
 }
 

@@ -19,6 +19,7 @@ pub mod cec2006;
 pub mod failure;
 pub mod global;
 pub mod hybrid;
+pub mod kkt;
 pub mod nelder_mead;
 pub mod penalty;
 pub mod problem;
@@ -26,17 +27,20 @@ pub mod pso;
 pub mod runner;
 mod select;
 pub mod settings;
+pub mod sqp;
 pub mod surrogate;
 pub mod test_problems;
 
 pub use failure::Failure;
 pub use global::GlobalSolver;
 pub use hybrid::HybridSolver;
+pub use kkt::Kkt;
 pub use nelder_mead::NelderMeadSolver;
 pub use problem::{ConstrainedProblem, Evaluation, Gradients};
 pub use pso::PsoSolver;
 pub use runner::{Alternative, Observer, OptResult, Record, Runner, Solver};
 pub use settings::{Bounds, Method, OptError, Settings, StopReason};
+pub use sqp::SqpSolver;
 pub use surrogate::SurrogateSolver;
 
 use std::ops::ControlFlow;
@@ -49,6 +53,7 @@ pub fn solver_for(settings: &Settings) -> Box<dyn Solver> {
         Method::Surrogate => Box::new(SurrogateSolver::default()),
         Method::Hybrid => Box::new(HybridSolver),
         Method::Global => Box::new(GlobalSolver),
+        Method::Sqp => Box::new(SqpSolver),
     }
 }
 

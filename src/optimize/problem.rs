@@ -40,8 +40,10 @@ impl Evaluation {
 pub struct Gradients {
     /// ∇f, of length n.
     pub objective: Vec<f64>,
-    /// ∇g_i, m rows of length n.
-    pub constraints: Vec<Vec<f64>>,
+    /// ∇g_i, m rows of length n; `None` for a constraint the problem does
+    /// not differentiate (a method that needs it differences
+    /// [`ConstrainedProblem::evaluate`]).
+    pub constraints: Vec<Option<Vec<f64>>>,
 }
 
 /// A box-bounded problem with inequality constraints, in the optimizer's
@@ -72,6 +74,7 @@ pub(crate) trait DynProblem: Sync {
     fn bounds(&self) -> (Vec<f64>, Vec<f64>);
     fn num_constraints(&self) -> usize;
     fn evaluate(&self, x: &[f64]) -> Result<Evaluation, Failure>;
+    fn gradient(&self, x: &[f64]) -> Option<Result<Gradients, Failure>>;
 }
 
 /// Wraps a (possibly unsized) problem as a [`DynProblem`].
@@ -91,5 +94,10 @@ impl<P: ConstrainedProblem + ?Sized> DynProblem for Erased<'_, P> {
         self.0
             .evaluate(x)
             .map_err(|e| Failure::Problem(e.to_string()))
+    }
+    fn gradient(&self, x: &[f64]) -> Option<Result<Gradients, Failure>> {
+        self.0
+            .gradient(x)
+            .map(|g| g.map_err(|e| Failure::Problem(e.to_string())))
     }
 }

@@ -41,7 +41,8 @@ use std::sync::{Condvar, Mutex, MutexGuard};
 use rayon::prelude::*;
 
 use super::failure::Failure;
-use super::problem::{ConstrainedProblem, DynProblem, Erased, Evaluation};
+use super::kkt::Kkt;
+use super::problem::{ConstrainedProblem, DynProblem, Erased, Evaluation, Gradients};
 use super::select::argmin;
 use super::settings::{Bounds, Method, OptError, Settings, StopReason};
 
@@ -99,6 +100,12 @@ pub struct OptResult {
     /// Evaluations of `history` taken from `Runner::replay` records
     /// instead of being computed.
     pub reused: usize,
+    /// Gradients the problem computed ([`Runner::gradient`]; not in the
+    /// evaluation budget, finite differences are evaluations).
+    pub gradients: usize,
+    /// The first-order optimality test at the method's final iterate,
+    /// when the method makes one (`sqp`).
+    pub kkt: Option<Kkt>,
 }
 
 impl OptResult {
@@ -245,6 +252,10 @@ struct State {
     local_optima: Vec<usize>,
     /// Records taken from the replayed ones.
     reused: usize,
+    /// Gradients computed.
+    gradients: usize,
+    /// The last KKT test a solver filed.
+    kkt: Option<Kkt>,
 }
 
 impl State {
@@ -307,6 +318,8 @@ impl<'a> Runner<'a> {
                 reserved: 0,
                 local_optima: Vec::new(),
                 reused: 0,
+                gradients: 0,
+                kkt: None,
             }),
             done: Condvar::new(),
         })
@@ -400,6 +413,45 @@ impl<'a> Runner<'a> {
     /// The end points marked so far by [`Runner::mark_local_optimum`].
     pub fn local_optima(&self) -> Vec<usize> {
         self.lock().local_optima.clone()
+    }
+
+    /// Files the KKT test at the method's final iterate (the last one filed
+    /// is the result's [`OptResult::kkt`]).
+    pub fn file_kkt(&self, kkt: Kkt) {
+        self.lock().kkt = Some(kkt);
+    }
+
+    /// The problem's gradients at record `i` (a successful evaluation), or
+    /// `None` when the problem supplies none. A panic, rows of the wrong
+    /// length or non-finite entries are a failure; a constraint row the
+    /// problem leaves out stays `None`.
+    pub fn gradient(&self, i: usize) -> Option<Result<Gradients, Failure>> {
+        let x = self.record(i).x;
+        let (n, m) = (self.bounds.dim(), self.problem.num_constraints());
+        let out = catch_unwind(AssertUnwindSafe(|| self.problem.gradient(&x)))
+            .unwrap_or(Some(Err(Failure::Panicked)))?;
+        self.lock().gradients += 1;
+        Some(out.and_then(|g| {
+            if g.constraints.len() != m {
+                return Err(Failure::ConstraintCount {
+                    got: g.constraints.len(),
+                    expected: m,
+                });
+            }
+            let rows = std::iter::once(&g.objective).chain(g.constraints.iter().flatten());
+            for row in rows {
+                if row.len() != n {
+                    return Err(Failure::Problem(format!(
+                        "a gradient row has {} entries, expected {n}",
+                        row.len()
+                    )));
+                }
+                if let Some(&v) = row.iter().find(|v| !v.is_finite()) {
+                    return Err(Failure::Problem(format!("non-finite gradient entry {v}")));
+                }
+            }
+            Ok(g)
+        }))
     }
 
     /// Index of the record at `x` (projected), if evaluated already.
@@ -555,6 +607,8 @@ impl<'a> Runner<'a> {
             alternatives: alternatives(&history, &self.bounds, best, &st.local_optima),
             history,
             reused: st.reused,
+            gradients: st.gradients,
+            kkt: st.kkt,
         }
     }
 }

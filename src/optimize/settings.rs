@@ -25,16 +25,21 @@ pub enum Method {
     /// Local solve, space-filling design, RBF exploration, and the surrogate
     /// method polishing every promising basin.
     Global,
+    /// Gradient-based SQP: damped-BFGS Hessian, QP by Clarabel, l1-merit
+    /// line search, KKT stopping test (forward differences where the
+    /// problem gives no gradient).
+    Sqp,
 }
 
 impl Method {
     /// Every method, in documentation order.
-    pub const ALL: [Method; 5] = [
+    pub const ALL: [Method; 6] = [
         Method::NelderMead,
         Method::Pso,
         Method::Surrogate,
         Method::Hybrid,
         Method::Global,
+        Method::Sqp,
     ];
 
     /// The kebab-case name used on the command line and in files.
@@ -45,6 +50,7 @@ impl Method {
             Method::Surrogate => "surrogate",
             Method::Hybrid => "hybrid",
             Method::Global => "global",
+            Method::Sqp => "sqp",
         }
     }
 
@@ -90,8 +96,9 @@ pub struct Settings {
     pub budget: usize,
     /// Seed of every random choice (PSO swarm); equal seeds give equal runs.
     pub seed: u64,
-    /// Relative tolerance: Nelder–Mead's simplex spread of merit values and
-    /// the final trust-region radius `tol · max(uᵢ − lᵢ)` of the surrogate.
+    /// Relative tolerance: Nelder–Mead's simplex spread of merit values,
+    /// the final trust-region radius `tol · max(uᵢ − lᵢ)` of the surrogate,
+    /// and sqp's KKT residual and shortest step (unit box).
     pub tol: f64,
     /// Start point (default: the centre of the box); must lie in the box.
     pub start: Option<Vec<f64>>,

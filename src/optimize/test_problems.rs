@@ -73,6 +73,7 @@ pub fn reference_settings(method: Method, p: &HsProblem) -> Settings {
         Method::Surrogate => (80, None),
         Method::Hybrid => (120, None),
         Method::Global => (120, None),
+        Method::Sqp => (80, None),
     };
     Settings {
         method,
@@ -226,7 +227,7 @@ impl ConstrainedProblem for Analytic {
     fn gradient(&self, x: &[f64]) -> Option<Result<Gradients, String>> {
         Some(Ok(Gradients {
             objective: (self.df)(x).iter().map(|d| -d).collect(),
-            constraints: (self.dg)(x),
+            constraints: (self.dg)(x).into_iter().map(Some).collect(),
         }))
     }
 }

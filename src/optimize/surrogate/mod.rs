@@ -243,6 +243,7 @@ impl Run<'_, '_> {
             lo: &lo,
             hi: &hi,
             delta,
+            tol: subproblem::DEFAULT_TOL,
         };
         let first = sub.solve()?;
         if first.restoration {

@@ -38,7 +38,14 @@ pub struct Subproblem<'a> {
     pub lo: &'a DVector<f64>,
     pub hi: &'a DVector<f64>,
     pub delta: f64,
+    /// Clarabel's gap and feasibility tolerances ([`DEFAULT_TOL`], 10⁻⁸,
+    /// for the surrogate's models; sqp, with exact derivatives, asks for
+    /// more).
+    pub tol: f64,
 }
+
+/// Clarabel's own default gap and feasibility tolerance.
+pub const DEFAULT_TOL: f64 = 1e-8;
 
 /// A subproblem solution.
 pub struct Step {
@@ -83,6 +90,7 @@ fn solve_conic(
     b: &[f64],
     nonneg: usize,
     soc: usize,
+    tol: f64,
 ) -> Outcome {
     let cones = [
         SupportedConeT::NonnegativeConeT(nonneg),
@@ -90,6 +98,9 @@ fn solve_conic(
     ];
     let settings = DefaultSettings {
         verbose: false,
+        tol_gap_abs: tol,
+        tol_gap_rel: tol,
+        tol_feas: tol,
         ..DefaultSettings::default()
     };
     let Ok(mut solver) = DefaultSolver::new(&csc(p, true), q, &csc(a, false), b, &cones, settings)
@@ -158,6 +169,7 @@ impl Subproblem<'_> {
             &b,
             self.m() + 2 * self.n(),
             self.n() + 1,
+            self.tol,
         )
     }
 
@@ -189,6 +201,7 @@ impl Subproblem<'_> {
             &b,
             2 * m + 2 * n,
             n + 1,
+            self.tol,
         ) {
             Outcome::Solved(x, _) => {
                 Some((x[n..].iter().map(|t| t.max(0.0)).collect(), x[..n].to_vec()))

@@ -1,0 +1,272 @@
+//! Gradient-based SQP with a damped-BFGS Hessian and an l1-merit line
+//! search (method `sqp`; docs/optimizers.md, *sqp*).
+//!
+//! The method works in the unit box u ∈ [0, 1]ⁿ (uⱼ = (xⱼ − lⱼ)/(uⱼ − lⱼ)),
+//! on the minimisation form F = −f, with the derivatives of
+//! [`derivatives`]: the problem's gradients where it supplies them, forward
+//! differences through the runner where it does not. At the iterate u:
+//!
+//! 1. **QP.** The step d solves
+//!
+//!    minimise ½ dᵀBd + ∇Fᵀd  s.t.  gᵢ + ∇gᵢᵀd ≥ 0,  −u ≤ d ≤ 1 − u,
+//!
+//!    with B the damped-BFGS approximation of the Lagrangian's Hessian
+//!    ([`bfgs`]), solved by Clarabel through the surrogate method's
+//!    [`Subproblem`] (its trust region set wider than the box, so inactive;
+//!    when the linearised constraints have no solution in the box, its
+//!    restoration step minimises their l1 violation first). The QP's duals
+//!    are the multipliers λ ≥ 0.
+//! 2. **KKT test.** With those λ, the residuals of [`Kkt`] (stationarity
+//!    of the Lagrangian projected on the active bounds, complementarity,
+//!    feasibility) are filed with the runner; the run has `Converged` when
+//!    the largest is ≤ `tol`, and stops with `Tolerance` when the step is
+//!    shorter than `tol` (∞-norm, unit box) without passing it.
+//! 3. **Line search** on the l1 merit φ(u) = F(u) + ρ Σᵢ max(0, −gᵢ(u)),
+//!    ρ ≥ 2 maxᵢ λᵢ (raised, never lowered, so φ is exact: Nocedal & Wright,
+//!    *Numerical Optimization*, 2006, Th. 17.3). Its directional derivative
+//!    along d is D = ∇Fᵀd + ρ (‖(g + ∇gᵀd)⁻‖₁ − ‖g⁻‖₁) < 0 (ρ is raised
+//!    further when a restoration step needs it). The step length α starts
+//!    at 1 and is accepted when φ(u + αd) ≤ φ(u) + 10⁻⁴ α D (Armijo); else
+//!    α shrinks to the minimiser of the quadratic through φ(u), D and
+//!    φ(u + αd), kept in [0.1α, 0.5α], and to α/2 when the evaluation
+//!    failed (no periodic state, a NaN): a failure is a rejected trial.
+//!    After [`MAX_TRIALS`] rejections B is reset to I and the iteration is
+//!    made again; a second failure in a row ends the run (`Stalled`).
+//! 4. **Update.** At the accepted point the derivatives are taken again and
+//!    B is updated with s = αd and the change of ∇ℒ = ∇F − Σ λᵢ∇gᵢ at the
+//!    new λ.
+//!
+//! Each iteration costs one evaluation and one gradient when the line
+//! search takes the full step and the problem differentiates everything,
+//! plus one evaluation per variable for the forward differences otherwise.
+
+pub mod bfgs;
+pub mod derivatives;
+
+use nalgebra::DVector;
+
+use super::kkt::Kkt;
+use super::runner::{Runner, Solver};
+use super::settings::{Bounds, OptError, StopReason};
+use super::surrogate::subproblem::Subproblem;
+use super::surrogate::trust_region::merit;
+use bfgs::Bfgs;
+use derivatives::Point;
+
+/// Rejected trial steps of one line search before B is reset.
+pub const MAX_TRIALS: usize = 8;
+/// The Armijo fraction of the predicted merit decrease.
+const ARMIJO: f64 = 1e-4;
+/// Clarabel's gap and feasibility tolerance for the QP.
+const QP_TOL: f64 = 1e-10;
+/// Distance (unit box) within which a QP step is put onto a bound.
+const SNAP: f64 = 1e-7;
+/// The length (∞-norm, unit box) of the first step along −∇F: B starts as
+/// max(1, ‖∇F‖∞ / FIRST_STEP) I.
+const FIRST_STEP: f64 = 0.2;
+/// Halvings toward the box centre of a start point whose evaluation fails.
+const START_SHRINKS: usize = 8;
+
+/// The SQP method (see the module docs).
+#[derive(Clone, Copy, Debug, Default)]
+pub struct SqpSolver;
+
+impl Solver for SqpSolver {
+    fn run(&mut self, runner: &Runner<'_>) -> Result<StopReason, OptError> {
+        let bounds = runner.bounds().clone();
+        let start = runner.settings().start_point(&bounds);
+        let tol = runner.settings().tol;
+        let (stop, last) = solve(runner, &bounds, &start, tol);
+        if let Some(i) = last {
+            runner.mark_local_optimum(i);
+        }
+        Ok(stop)
+    }
+}
+
+/// One SQP solve inside `region` (the run's box, or a sub-box of it) from
+/// `start`; returns why it stopped and the history index of its final
+/// iterate.
+pub fn solve(
+    runner: &Runner<'_>,
+    region: &Bounds,
+    start: &[f64],
+    tol: f64,
+) -> (StopReason, Option<usize>) {
+    let Some(mut x) = start_point(runner, region, start) else {
+        let stop = if runner.exhausted() {
+            StopReason::Budget
+        } else {
+            StopReason::Stalled
+        };
+        return (stop, None);
+    };
+    let n = x.u.len();
+    let mut bfgs = Bfgs::new(n, 1.0);
+    let mut rho = 0.0_f64;
+    let mut fresh = true;
+    loop {
+        if runner.exhausted() {
+            return (StopReason::Budget, Some(x.index));
+        }
+        let Some((d, lambda)) = qp(&x, &bfgs) else {
+            if fresh {
+                return (StopReason::Stalled, Some(x.index));
+            }
+            bfgs.reset(1.0);
+            fresh = true;
+            continue;
+        };
+        let kkt = Kkt::at(x.index, &x.u, (x.f, &x.df), (&x.g, &x.dg), &lambda);
+        let converged = kkt.residual() <= tol;
+        runner.file_kkt(kkt);
+        if converged {
+            return (StopReason::Converged, Some(x.index));
+        }
+        if d.amax() <= tol {
+            return (StopReason::Tolerance, Some(x.index));
+        }
+        let lmax = lambda.iter().fold(0.0_f64, |a, &l| a.max(l));
+        rho = rho.max(2.0 * lmax);
+        let viol = |g: &mut dyn Iterator<Item = f64>| g.map(|c| (-c).max(0.0)).sum::<f64>();
+        let v0 = viol(&mut x.g.iter().copied());
+        let vlin = viol(&mut x.g.iter().zip(&x.dg).map(|(c, a)| c + a.dot(&d)));
+        let slope = x.df.dot(&d);
+        if v0 > vlin && slope + rho * (vlin - v0) > -0.5 * rho * (v0 - vlin) {
+            rho = rho.max(2.0 * slope / (v0 - vlin));
+        }
+        let descent = slope + rho * (vlin - v0);
+        let accepted = if descent < 0.0 {
+            line_search(runner, region, &x, &d, rho, descent)
+        } else {
+            Search::Rejected
+        };
+        let i = match accepted {
+            Search::Accepted(i) => i,
+            Search::Budget => return (StopReason::Budget, Some(x.index)),
+            Search::Rejected if fresh => return (StopReason::Stalled, Some(x.index)),
+            Search::Rejected => {
+                bfgs.reset(1.0);
+                fresh = true;
+                continue;
+            }
+        };
+        let Some(next) = derivatives::point(runner, region, i) else {
+            let stop = if runner.exhausted() {
+                StopReason::Budget
+            } else {
+                StopReason::Stalled
+            };
+            return (stop, Some(x.index));
+        };
+        let s = &next.u - &x.u;
+        let y = lagrangian_gradient(&next, &lambda) - lagrangian_gradient(&x, &lambda);
+        bfgs.update(&s, &y);
+        fresh = false;
+        x = next;
+    }
+}
+
+/// The start point, or the first successful one of its halvings toward the
+/// box centre, with its derivatives.
+fn start_point(runner: &Runner<'_>, region: &Bounds, start: &[f64]) -> Option<Point> {
+    let centre = DVector::from_element(start.len(), 0.5);
+    let mut u = DVector::from_vec(region.to_unit(&region.project(start)));
+    for _ in 0..=START_SHRINKS {
+        let i = runner.evaluate(&region.at_unit(u.as_slice()))?;
+        if runner.record(i).outcome.is_ok() {
+            return derivatives::point(runner, region, i);
+        }
+        u = &centre + 0.5 * (&u - &centre);
+    }
+    None
+}
+
+/// The QP step (clipped to the unit box) and its multipliers.
+fn qp(x: &Point, bfgs: &Bfgs) -> Option<(DVector<f64>, Vec<f64>)> {
+    let n = x.u.len();
+    let lo = -&x.u;
+    let hi = DVector::from_element(n, 1.0) - &x.u;
+    let margins = vec![0.0; x.g.len()];
+    let step = Subproblem {
+        hessian: &bfgs.b,
+        gradient: &x.df,
+        values: &x.g,
+        gradients: &x.dg,
+        margins: &margins,
+        lo: &lo,
+        hi: &hi,
+        delta: 2.0 * (n as f64).sqrt(),
+        tol: QP_TOL,
+    }
+    .solve()?;
+    // The interior-point solution meets an active bound only to its
+    // tolerance: a step within SNAP of a bound goes onto it.
+    let d = step.d.zip_zip_map(&lo, &hi, |v, l, h| {
+        if v - l <= SNAP {
+            l
+        } else if h - v <= SNAP {
+            h
+        } else {
+            v
+        }
+    });
+    Some((d, step.multipliers))
+}
+
+/// ∇ℒ = ∇F − Σ λᵢ ∇gᵢ at `p`.
+fn lagrangian_gradient(p: &Point, lambda: &[f64]) -> DVector<f64> {
+    let mut r = p.df.clone();
+    for (l, a) in lambda.iter().zip(&p.dg) {
+        r -= *l * a;
+    }
+    r
+}
+
+/// How a line search ended.
+enum Search {
+    /// The history index of the accepted point.
+    Accepted(usize),
+    /// Every trial was rejected.
+    Rejected,
+    /// The budget ran out (or the run was stopped).
+    Budget,
+}
+
+/// Backtracking on the l1 merit with penalty `rho` along `d` (directional
+/// derivative `descent` < 0) from `x`.
+fn line_search(
+    runner: &Runner<'_>,
+    region: &Bounds,
+    x: &Point,
+    d: &DVector<f64>,
+    rho: f64,
+    descent: f64,
+) -> Search {
+    let phi0 = merit(rho, -x.f, x.g.iter().copied());
+    let mut alpha = 1.0_f64;
+    for _ in 0..MAX_TRIALS {
+        let u = (&x.u + alpha * d).map(|v| v.clamp(0.0, 1.0));
+        let Some(i) = runner.evaluate(&region.at_unit(u.as_slice())) else {
+            return Search::Budget;
+        };
+        match runner.record(i).outcome {
+            Ok(e) => {
+                let phi = merit(rho, e.objective, e.constraints.iter().copied());
+                if phi <= phi0 + ARMIJO * alpha * descent {
+                    return Search::Accepted(i);
+                }
+                // Minimiser of the quadratic through φ(0), φ'(0) and φ(α).
+                let curvature = phi - phi0 - descent * alpha;
+                let shrink = if curvature > 0.0 {
+                    -descent * alpha / (2.0 * curvature)
+                } else {
+                    0.5
+                };
+                alpha *= shrink.clamp(0.1, 0.5);
+            }
+            Err(_) => alpha *= 0.5,
+        }
+    }
+    Search::Rejected
+}
