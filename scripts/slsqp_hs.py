@@ -5,7 +5,8 @@ The problems, boxes, starts and optima are those of
 src/optimize/test_problems.rs (HS18, HS21, HS24, HS29, HS30, HS35, HS65,
 minimise f s.t. g >= 0), with their analytic gradients. For each problem
 it prints the objective evaluations SLSQP makes until the first feasible
-point within 1e-6 (relative) of f*, and the totals of objective and
+point within 1e-6 (relative) of f* (violating no
+constraint by more than 1e-8), and the totals of objective and
 gradient calls of the whole run: the counts docs/optimizers.md compares
 with `flapopt`'s sqp method (tests/optimize_sqp.rs). Run it with
 scripts/slsqp_hs.sh, which makes a virtual environment with SciPy.
@@ -20,6 +21,9 @@ from scipy.optimize import minimize
 SQRT3 = math.sqrt(3.0)
 C24 = 27.0 * SQRT3
 TOL = 1e-6
+# Largest constraint violation a counted point may have (the rule of
+# tests/optimize_sqp.rs: SQP iterates meet an active constraint to rounding).
+FEASIBLE = 1e-8
 
 
 def problem(name, lower, upper, start, f_star, f, df, g, dg):
@@ -89,7 +93,7 @@ def run(p):
                    options={"ftol": 1e-14, "maxiter": 200})
     hit = None
     for k, x in enumerate(seen):
-        feasible = all(v >= 0.0 for v in p["g"](x)) and all(
+        feasible = all(v >= -FEASIBLE for v in p["g"](x)) and all(
             lo <= v <= hi for v, lo, hi in zip(x, p["lower"], p["upper"]))
         if feasible and abs(p["f"](x) - p["f_star"]) <= TOL * abs(p["f_star"]):
             hit = k + 1
@@ -99,7 +103,7 @@ def run(p):
 
 def main():
     print(f"SciPy {scipy.__version__}, NumPy {np.__version__}: SLSQP, analytic gradients, "
-          f"first feasible evaluation within {TOL:g} of f*")
+          f"first evaluation within {TOL:g} of f* and {FEASIBLE:g} of feasibility")
     print(f"{'problem':8} {'to 1e-6':>8} {'f calls':>8} {'grad calls':>10}  f found")
     for p in PROBLEMS:
         hit, nf, ng, res = run(p)

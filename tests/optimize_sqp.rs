@@ -1,41 +1,139 @@
-//! The gradient-based SQP method (`Method::Sqp`) on the Hock–Schittkowski
-//! problems with their analytic gradients (`test_problems::analytic`).
+//! The gradient-based SQP method (`Method::Sqp`): on the Hock–Schittkowski
+//! problems with their analytic gradients (`test_problems::analytic`), and
+//! on the benchmark wing with its exact design gradients.
 
 use flapopt::optimize::test_problems::{analytic, reference_settings, Analytic};
-use flapopt::optimize::{optimize, Method, OptResult};
+use flapopt::optimize::{optimize, Method, OptResult, Settings, StopReason};
+use flapopt::problem::{ProblemFile, HAWKMOTH_BENCHMARK};
 
 /// Relative accuracy of the objective the counts are measured to.
 const TOL: f64 = 1e-6;
+/// Largest constraint violation a counted point may have (SQP iterates
+/// meet an active constraint to rounding, from either side).
+const FEASIBLE: f64 = 1e-8;
 
 fn run(a: &Analytic) -> OptResult {
     optimize(a, &reference_settings(Method::Sqp, &a.problem), None).expect("valid settings")
 }
 
-/// Evaluations to the first feasible point within `TOL` of f*.
+/// Evaluations to the first point within `TOL` of f* and `FEASIBLE` of
+/// feasibility (the rule of scripts/slsqp_hs.py).
 fn first_hit(a: &Analytic, r: &OptResult) -> Option<usize> {
     let p = &a.problem;
     r.history
         .iter()
-        .position(|h| h.outcome.is_ok() && (p.g)(&h.x).iter().all(|&g| g >= 0.0) && p.solved(-(p.f)(&h.x), TOL))
+        .position(|h| {
+            h.outcome.is_ok()
+                && (p.g)(&h.x).iter().all(|&g| g >= -FEASIBLE)
+                && p.solved(-(p.f)(&h.x), TOL)
+        })
         .map(|i| i + 1)
 }
 
+/// The counts of docs/optimizers.md (sqp, analytic gradients, standard
+/// starts): evaluations to 1e-6, beside SciPy SLSQP's from
+/// `scripts/slsqp_hs.sh` (SciPy 1.17.1).
+const COUNTS: [(&str, usize); 7] = [
+    ("HS18", 8),
+    ("HS21", 7),
+    ("HS24", 2),
+    ("HS29", 26),
+    ("HS30", 13),
+    ("HS35", 7),
+    ("HS65", 10),
+];
+
+/// Every problem is solved to 1e-6 within 1.5 × its quoted count (+1),
+/// and the KKT test filed at the final iterate passes to 1e-5 (measured
+/// ≤ 3.8e-6, HS30, whose bound x₁ ≥ 1 and constraint are both active).
 #[test]
-fn print_counts() {
+fn sqp_solves_hs_to_1e6_and_passes_kkt() {
     for a in analytic() {
         let r = run(&a);
-        let k = r.kkt.as_ref().map(|k| (k.residual(), k.multipliers.clone()));
-        println!("{} hit {:?} evals {} grads {} stop {} kkt {:?}", a.problem.name, first_hit(&a, &r), r.evaluations, r.gradients, r.stop_reason, k);
+        let name = a.problem.name;
+        let (_, quoted) = COUNTS.iter().find(|(n, _)| *n == name).copied().expect("quoted");
+        let hit = first_hit(&a, &r);
+        let limit = quoted + quoted / 2 + 1;
+        assert!(
+            hit.is_some_and(|h| h <= limit),
+            "{name}: first hit {hit:?}, quoted {quoted} ({} evaluations, {})",
+            r.evaluations,
+            r.stop_reason
+        );
+        let kkt = r.kkt.as_ref().expect("sqp files its KKT test");
+        assert!(kkt.residual() <= 1e-5, "{name}: {kkt:?}");
+        println!("{name}: first hit {hit:?}, {} evaluations, {} gradients, KKT {:.1e}", r.evaluations, r.gradients, kkt.residual());
     }
 }
 
+/// The multipliers sqp reports are the known ones: HS18 λ = (0.2, 0) and
+/// HS35 λ = 2/9 (KKT at x*: ∇f = Σ λ∇g; tests/optimize_gradients.rs
+/// solves for them), to 1e-6.
 #[test]
-fn print_paths() {
-    for a in analytic().into_iter().filter(|a| ["HS21", "HS29", "HS30"].contains(&a.problem.name)) {
-        let r = run(&a);
-        println!("{}", a.problem.name);
-        for h in &r.history {
-            println!("  {:?} f {:?} g {:?}", h.x, h.objective().map(|f| -f), h.outcome.as_ref().map(|e| e.constraints.clone()));
+fn sqp_multipliers_are_the_known_ones() {
+    for (name, want) in [("HS18", vec![0.2, 0.0]), ("HS35", vec![2.0 / 9.0])] {
+        let a = analytic().into_iter().find(|a| a.problem.name == name).expect("problem");
+        let kkt = run(&a).kkt.expect("filed");
+        for (got, want) in kkt.multipliers.iter().zip(&want) {
+            assert!((got - want).abs() <= 1e-6, "{name}: λ {got} vs {want}");
         }
     }
 }
+
+/// Without gradients (forward differences through the runner, one
+/// evaluation per variable and iterate) sqp's final iterate on HS35 and
+/// HS65 is within 1e-4 of f* and 1e-6 of feasibility (measured: HS65
+/// violation 3.3e-7, the differences' O(h) error keeps it off the curved
+/// constraint), every difference in the history and the budget.
+#[test]
+fn sqp_differences_a_problem_without_gradients() {
+    for p in [flapopt::optimize::test_problems::hs35(), flapopt::optimize::test_problems::hs65()] {
+        let s = Settings { method: Method::Sqp, budget: 200, start: Some(p.start.clone()), ..Settings::default() };
+        let r = optimize(&p, &s, None).expect("runs");
+        assert_eq!(r.gradients, 0, "{}", p.name);
+        let last = &r.history[r.kkt.as_ref().expect("filed").index];
+        let f = last.objective().expect("evaluated");
+        assert!(p.solved(f, 1e-4), "{}: f {} after {} ({})", p.name, -f, r.evaluations, r.stop_reason);
+        assert!(last.violation() <= 1e-6, "{}: violation {}", p.name, last.violation());
+    }
+}
+
+fn benchmark(sets: &[&str]) -> flapopt::design::WingDesign {
+    let o = flapopt::problem::parse_overrides(sets).expect("overrides");
+    ProblemFile::from_toml(HAWKMOTH_BENCHMARK, "benchmark", &o)
+        .expect("parses")
+        .design(None)
+        .expect("design")
+}
+
+/// The benchmark from the file's start (the box centre): sqp converges on
+/// the KKT test (measured residual 1.9e-7) in ≤ 27 evaluations (measured
+/// 18) to the local optimum of the basin it starts in, PL 0.20847 at 75.5°
+/// (the best design any method finds, PL 0.22613 at 51.5°, lies in another
+/// basin). The lift multiplier is the price of lift: its dPL/dL_min
+/// (measured −0.672 (N/W)/N) equals the central difference of sqp's optima
+/// at L_min = 0.0198 and 0.0202 N (measured −0.672) within 3 %.
+#[test]
+#[ignore = "three wing optimisations, about 40 s"]
+fn sqp_on_the_benchmark_converges_and_prices_lift() {
+    let solve = |lift: &str| {
+        let d = benchmark(&[&format!("optimize.min_lift_n={lift}")]);
+        let s = Settings { method: Method::Sqp, budget: 40, ..Settings::default() };
+        let r = optimize(&d, &s, None).expect("runs");
+        let pl = r.best_record().and_then(|b| b.objective()).expect("feasible");
+        (d, r, pl)
+    };
+    let (d, r, pl) = solve("0.02");
+    assert_eq!(r.stop_reason, StopReason::Converged);
+    assert!(r.evaluations <= 27, "{} evaluations", r.evaluations);
+    assert!((pl - 0.20847).abs() <= 1e-3 * 0.20847, "PL {pl}");
+    let kkt = r.kkt.as_ref().expect("filed");
+    assert!(kkt.residual() <= 1e-6, "{kkt:?}");
+    assert!(d.constraints()[0].name() == "min_lift_n");
+    let price = -kkt.multipliers[0] / 0.02;
+    let (_, _, low) = solve("0.0198");
+    let (_, _, high) = solve("0.0202");
+    let difference = (high - low) / 0.0004;
+    assert!((price - difference).abs() <= 0.03 * difference.abs(), "price {price}, difference {difference}");
+}
+

@@ -70,6 +70,10 @@ pub struct OptimizeReport<'a> {
     pub sensitivity: Vec<Sensitivity>,
     /// How `sensitivity` was obtained.
     pub sensitivity_method: &'static str,
+    /// The first-order optimality test at the method's final iterate
+    /// (`sqp`): its residuals and the active constraints' multipliers.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub kkt: Option<KktReport>,
     /// The steps of `sensitivity` that are feasible and better than `best`:
     /// when any, `best` is no local optimum (the optimizer stopped short).
     pub better_steps: Vec<BetterStep>,
@@ -87,6 +91,62 @@ pub struct OptimizeReport<'a> {
     /// Worker threads the run used (the results do not depend on them).
     pub threads: usize,
     pub version: &'static str,
+}
+
+/// The KKT test of [`crate::optimize::Kkt`] at one evaluated point, with
+/// the multipliers named and the lift multiplier as a price.
+#[derive(Debug, Serialize)]
+pub struct KktReport {
+    /// The evaluation tested (the method's final iterate).
+    pub evaluation: usize,
+    /// The largest of the three residuals below.
+    pub residual: f64,
+    /// Projected stationarity of the Lagrangian in the unit box, over 1 + PL.
+    pub stationarity: f64,
+    /// Largest |λᵢ gᵢ|, over 1 + PL.
+    pub complementarity: f64,
+    /// Largest violation max(0, −gᵢ).
+    pub feasibility: f64,
+    /// λᵢ ≥ 0 of the constraints active there (|g| ≤ 1e-3), by name: PL
+    /// falls by λᵢ per unit the normalised gᵢ is required to exceed 0.
+    pub multipliers: BTreeMap<&'static str, f64>,
+    /// dPL/dL_min = −λ_lift / L_min ((N/W) per N of required lift; absent
+    /// without an active lift constraint).
+    pub price_of_lift_per_n: Option<f64>,
+    /// (L_min / PL) dPL/dL_min = −λ_lift / PL: the relative change of PL
+    /// per relative change of the lift requirement.
+    pub lift_elasticity: Option<f64>,
+}
+
+impl KktReport {
+    /// The report of `run`'s KKT test, if the method made one.
+    pub fn new(design: &WingDesign, run: &OptResult) -> Option<KktReport> {
+        let k = run.kkt.as_ref()?;
+        let e = run.history.get(k.index)?.outcome.as_ref().ok()?;
+        let active = design.active_constraints(e);
+        let multipliers: BTreeMap<&'static str, f64> = design
+            .constraints()
+            .iter()
+            .zip(&k.multipliers)
+            .filter(|(c, _)| active.contains(&c.name()))
+            .map(|(c, &l)| (c.name(), l))
+            .collect();
+        let lift = design
+            .constraints()
+            .iter()
+            .find(|c| matches!(c, Constraint::MinLiftN(_)))?;
+        let lambda = multipliers.get(lift.name()).copied();
+        Some(KktReport {
+            evaluation: k.index,
+            residual: k.residual(),
+            stationarity: k.stationarity,
+            complementarity: k.complementarity,
+            feasibility: k.feasibility,
+            price_of_lift_per_n: lambda.map(|l| -l / lift.limit()),
+            lift_elasticity: lambda.map(|l| -l / e.objective),
+            multipliers,
+        })
+    }
 }
 
 /// PL within this share of the best counts as the same answer.
@@ -284,6 +344,7 @@ impl<'a> OptimizeReport<'a> {
                 .unwrap_or_default(),
             sensitivity: Vec::new(),
             sensitivity_method: SENSITIVITY_METHOD,
+            kkt: KktReport::new(design, run),
             better_steps: Vec::new(),
             method: run.method,
             evaluations: run.evaluations,
@@ -415,6 +476,31 @@ fn constraint_limit(c: &Constraint) -> String {
     }
 }
 
+/// The KKT residuals, the multipliers and the price of lift.
+fn kkt_text(t: &mut String, k: &KktReport) {
+    let _ = writeln!(
+        t,
+        "  KKT at evaluation {}: residual {:.1e} (stationarity {:.1e}, complementarity {:.1e}, feasibility {:.1e})",
+        k.evaluation, k.residual, k.stationarity, k.complementarity, k.feasibility
+    );
+    if !k.multipliers.is_empty() {
+        let m: Vec<String> = k
+            .multipliers
+            .iter()
+            .map(|(name, l)| format!("{name} {}", sig3(*l)))
+            .collect();
+        let _ = writeln!(t, "    multipliers: {}", m.join(", "));
+    }
+    if let (Some(p), Some(e)) = (k.price_of_lift_per_n, k.lift_elasticity) {
+        let _ = writeln!(
+            t,
+            "    price of lift dPL/dL_min = {} (N/W)/N: {} % PL per +1 % of required lift",
+            sig3(p),
+            sig3(e)
+        );
+    }
+}
+
 /// Alternatives, bounds, active constraints and sensitivities.
 fn analysis_text(t: &mut String, report: &OptimizeReport<'_>) {
     let _ = writeln!(
@@ -450,6 +536,9 @@ fn analysis_text(t: &mut String, report: &OptimizeReport<'_>) {
             "  on a bound: {} = {:e} ({}): {}",
             b.variable, b.value, b.side, b.suggestion
         );
+    }
+    if let Some(k) = &report.kkt {
+        kkt_text(t, k);
     }
     if !report.sensitivity.is_empty() {
         let _ = writeln!(

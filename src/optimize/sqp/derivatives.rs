@@ -6,7 +6,12 @@
 //! differentiate — is a forward difference with step h = [`FD_STEP`] of
 //! the unit box (backward at the upper bound, and on the other side when
 //! the point there fails), evaluated as one parallel batch through the
-//! runner: those evaluations are in the history and in the budget.
+//! runner: those evaluations are in the history and in the budget. A
+//! constraint the problem does not differentiate is differenced only when
+//! it holds by less than [`MARGIN`] (the wing's `require_stable` is a
+//! largest Floquet modulus that jumps by up to 0.1 between points 10⁻³
+//! apart, where the verdict is re-solved at other step counts: its
+//! difference quotients would throttle every step).
 
 use nalgebra::DVector;
 
@@ -15,6 +20,12 @@ use super::super::settings::Bounds;
 
 /// The finite-difference step in unit coordinates.
 pub const FD_STEP: f64 = 1e-5;
+
+/// A constraint the problem does not differentiate is differenced only
+/// where it holds with less than this margin (normalised units); elsewhere
+/// its row is 0: the QP ignores it and the merit still rejects a step that
+/// breaks it.
+pub const MARGIN: f64 = 0.1;
 
 /// A successful evaluation with its derivatives (minimisation form).
 #[derive(Clone, Debug)]
@@ -73,7 +84,12 @@ pub fn point(runner: &Runner<'_>, bounds: &Bounds, index: usize) -> Option<Point
             }
             Missing {
                 objective: false,
-                constraints: gr.constraints.iter().map(Option::is_none).collect(),
+                constraints: gr
+                    .constraints
+                    .iter()
+                    .zip(&e.constraints)
+                    .map(|(row, &g)| row.is_none() && g < MARGIN)
+                    .collect(),
             }
         }
         _ => Missing {

@@ -57,6 +57,8 @@ use derivatives::Point;
 pub const MAX_TRIALS: usize = 8;
 /// The Armijo fraction of the predicted merit decrease.
 const ARMIJO: f64 = 1e-4;
+/// The smallest step bound (∞-norm, unit box) a short step sets.
+const MIN_BOUND: f64 = 0.01;
 /// Clarabel's gap and feasibility tolerance for the QP.
 const QP_TOL: f64 = 1e-10;
 /// Distance (unit box) within which a QP step is put onto a bound.
@@ -105,11 +107,12 @@ pub fn solve(
     let mut bfgs = Bfgs::new(n, 1.0);
     let mut rho = 0.0_f64;
     let mut fresh = true;
+    let mut bound = 1.0_f64;
     loop {
         if runner.exhausted() {
             return (StopReason::Budget, Some(x.index));
         }
-        let Some((d, lambda)) = qp(&x, &bfgs) else {
+        let Some((d, lambda)) = qp(&x, &bfgs, bound) else {
             if fresh {
                 return (StopReason::Stalled, Some(x.index));
             }
@@ -120,11 +123,14 @@ pub fn solve(
         let kkt = Kkt::at(x.index, &x.u, (x.f, &x.df), (&x.g, &x.dg), &lambda);
         let converged = kkt.residual() <= tol;
         runner.file_kkt(kkt);
-        if converged {
-            return (StopReason::Converged, Some(x.index));
-        }
-        if d.amax() <= tol {
-            return (StopReason::Tolerance, Some(x.index));
+        if converged || d.amax() <= tol {
+            restore(runner, region, &x);
+            let stop = if converged {
+                StopReason::Converged
+            } else {
+                StopReason::Tolerance
+            };
+            return (stop, Some(x.index));
         }
         let lmax = lambda.iter().fold(0.0_f64, |a, &l| a.max(l));
         rho = rho.max(2.0 * lmax);
@@ -142,10 +148,19 @@ pub fn solve(
             Search::Rejected
         };
         let i = match accepted {
-            Search::Accepted(i) => i,
+            Search::Accepted(i, alpha) => {
+                let taken = alpha * d.amax();
+                bound = if alpha == 1.0 {
+                    bound.max(2.0 * taken).min(1.0)
+                } else {
+                    (2.0 * taken).max(MIN_BOUND)
+                };
+                i
+            }
             Search::Budget => return (StopReason::Budget, Some(x.index)),
             Search::Rejected if fresh => return (StopReason::Stalled, Some(x.index)),
             Search::Rejected => {
+                bound = 1.0;
                 bfgs.reset(1.0);
                 fresh = true;
                 continue;
@@ -182,11 +197,34 @@ fn start_point(runner: &Runner<'_>, region: &Bounds, start: &[f64]) -> Option<Po
     None
 }
 
-/// The QP step (clipped to the unit box) and its multipliers.
-fn qp(x: &Point, bfgs: &Bfgs) -> Option<(DVector<f64>, Vec<f64>)> {
+/// At a final iterate that violates constraints by their rounding (SQP
+/// meets an active constraint from either side), one evaluation at the
+/// least-norm step that twice corrects their linearisation, u − Aᵀ(AAᵀ)⁻¹·2g
+/// (A the violated constraints' gradients), so the run ends with a
+/// feasible point beside it.
+fn restore(runner: &Runner<'_>, region: &Bounds, x: &Point) {
+    let violated: Vec<usize> = (0..x.g.len()).filter(|&i| x.g[i] < 0.0).collect();
+    if violated.is_empty() {
+        return;
+    }
     let n = x.u.len();
-    let lo = -&x.u;
-    let hi = DVector::from_element(n, 1.0) - &x.u;
+    let a = nalgebra::DMatrix::from_fn(violated.len(), n, |r, j| x.dg[violated[r]][j]);
+    let rhs = DVector::from_iterator(violated.len(), violated.iter().map(|&i| -2.0 * x.g[i]));
+    let Ok(pinv) = a.pseudo_inverse(1e-12) else {
+        return;
+    };
+    let u = (&x.u + pinv * rhs).map(|v| v.clamp(0.0, 1.0));
+    if u.iter().all(|v| v.is_finite()) {
+        runner.evaluate(&region.at_unit(u.as_slice()));
+    }
+}
+
+/// The QP step (in the unit box, and within `bound` of u in every
+/// coordinate) and its multipliers.
+fn qp(x: &Point, bfgs: &Bfgs, bound: f64) -> Option<(DVector<f64>, Vec<f64>)> {
+    let n = x.u.len();
+    let lo = x.u.map(|v| (-v).max(-bound));
+    let hi = x.u.map(|v| (1.0 - v).min(bound));
     let margins = vec![0.0; x.g.len()];
     let step = Subproblem {
         hessian: &bfgs.b,
@@ -225,8 +263,8 @@ fn lagrangian_gradient(p: &Point, lambda: &[f64]) -> DVector<f64> {
 
 /// How a line search ended.
 enum Search {
-    /// The history index of the accepted point.
-    Accepted(usize),
+    /// The history index of the accepted point and its step length α.
+    Accepted(usize, f64),
     /// Every trial was rejected.
     Rejected,
     /// The budget ran out (or the run was stopped).
@@ -254,7 +292,7 @@ fn line_search(
             Ok(e) => {
                 let phi = merit(rho, e.objective, e.constraints.iter().copied());
                 if phi <= phi0 + ARMIJO * alpha * descent {
-                    return Search::Accepted(i);
+                    return Search::Accepted(i, alpha);
                 }
                 // Minimiser of the quadratic through φ(0), φ'(0) and φ(α).
                 let curvature = phi - phi0 - descent * alpha;
