@@ -36,6 +36,7 @@ fn budget(method: Method) -> usize {
         Method::NelderMead => 300,
         Method::Pso => 600,
         Method::Surrogate | Method::Hybrid => 60,
+        Method::Sqp => 40,
         Method::Global => 100,
     }
 }

@@ -51,7 +51,11 @@ fn sqp_solves_hs_to_1e6_and_passes_kkt() {
     for a in analytic() {
         let r = run(&a);
         let name = a.problem.name;
-        let (_, quoted) = COUNTS.iter().find(|(n, _)| *n == name).copied().expect("quoted");
+        let (_, quoted) = COUNTS
+            .iter()
+            .find(|(n, _)| *n == name)
+            .copied()
+            .expect("quoted");
         let hit = first_hit(&a, &r);
         let limit = quoted + quoted / 2 + 1;
         assert!(
@@ -62,7 +66,12 @@ fn sqp_solves_hs_to_1e6_and_passes_kkt() {
         );
         let kkt = r.kkt.as_ref().expect("sqp files its KKT test");
         assert!(kkt.residual() <= 1e-5, "{name}: {kkt:?}");
-        println!("{name}: first hit {hit:?}, {} evaluations, {} gradients, KKT {:.1e}", r.evaluations, r.gradients, kkt.residual());
+        println!(
+            "{name}: first hit {hit:?}, {} evaluations, {} gradients, KKT {:.1e}",
+            r.evaluations,
+            r.gradients,
+            kkt.residual()
+        );
     }
 }
 
@@ -72,7 +81,10 @@ fn sqp_solves_hs_to_1e6_and_passes_kkt() {
 #[test]
 fn sqp_multipliers_are_the_known_ones() {
     for (name, want) in [("HS18", vec![0.2, 0.0]), ("HS35", vec![2.0 / 9.0])] {
-        let a = analytic().into_iter().find(|a| a.problem.name == name).expect("problem");
+        let a = analytic()
+            .into_iter()
+            .find(|a| a.problem.name == name)
+            .expect("problem");
         let kkt = run(&a).kkt.expect("filed");
         for (got, want) in kkt.multipliers.iter().zip(&want) {
             assert!((got - want).abs() <= 1e-6, "{name}: λ {got} vs {want}");
@@ -87,14 +99,34 @@ fn sqp_multipliers_are_the_known_ones() {
 /// constraint), every difference in the history and the budget.
 #[test]
 fn sqp_differences_a_problem_without_gradients() {
-    for p in [flapopt::optimize::test_problems::hs35(), flapopt::optimize::test_problems::hs65()] {
-        let s = Settings { method: Method::Sqp, budget: 200, start: Some(p.start.clone()), ..Settings::default() };
+    for p in [
+        flapopt::optimize::test_problems::hs35(),
+        flapopt::optimize::test_problems::hs65(),
+    ] {
+        let s = Settings {
+            method: Method::Sqp,
+            budget: 200,
+            start: Some(p.start.clone()),
+            ..Settings::default()
+        };
         let r = optimize(&p, &s, None).expect("runs");
         assert_eq!(r.gradients, 0, "{}", p.name);
         let last = &r.history[r.kkt.as_ref().expect("filed").index];
         let f = last.objective().expect("evaluated");
-        assert!(p.solved(f, 1e-4), "{}: f {} after {} ({})", p.name, -f, r.evaluations, r.stop_reason);
-        assert!(last.violation() <= 1e-6, "{}: violation {}", p.name, last.violation());
+        assert!(
+            p.solved(f, 1e-4),
+            "{}: f {} after {} ({})",
+            p.name,
+            -f,
+            r.evaluations,
+            r.stop_reason
+        );
+        assert!(
+            last.violation() <= 1e-6,
+            "{}: violation {}",
+            p.name,
+            last.violation()
+        );
     }
 }
 
@@ -107,25 +139,32 @@ fn benchmark(sets: &[&str]) -> flapopt::design::WingDesign {
 }
 
 /// The benchmark from the file's start (the box centre): sqp converges on
-/// the KKT test (measured residual 1.9e-7) in ≤ 27 evaluations (measured
-/// 18) to the local optimum of the basin it starts in, PL 0.20847 at 75.5°
+/// the KKT test (measured residual 9.9e-7) in ≤ 24 evaluations (measured
+/// 16) to the local optimum of the basin it starts in, PL 0.20847 at 75.5°
 /// (the best design any method finds, PL 0.22613 at 51.5°, lies in another
 /// basin). The lift multiplier is the price of lift: its dPL/dL_min
 /// (measured −0.672 (N/W)/N) equals the central difference of sqp's optima
 /// at L_min = 0.0198 and 0.0202 N (measured −0.672) within 3 %.
 #[test]
-#[ignore = "three wing optimisations, about 40 s"]
+#[ignore = "three wing optimisations, about 15 s on 2 cores (ignored by cargo test; CI runs ignored tests)"]
 fn sqp_on_the_benchmark_converges_and_prices_lift() {
     let solve = |lift: &str| {
         let d = benchmark(&[&format!("optimize.min_lift_n={lift}")]);
-        let s = Settings { method: Method::Sqp, budget: 40, ..Settings::default() };
+        let s = Settings {
+            method: Method::Sqp,
+            budget: 40,
+            ..Settings::default()
+        };
         let r = optimize(&d, &s, None).expect("runs");
-        let pl = r.best_record().and_then(|b| b.objective()).expect("feasible");
+        let pl = r
+            .best_record()
+            .and_then(|b| b.objective())
+            .expect("feasible");
         (d, r, pl)
     };
     let (d, r, pl) = solve("0.02");
     assert_eq!(r.stop_reason, StopReason::Converged);
-    assert!(r.evaluations <= 27, "{} evaluations", r.evaluations);
+    assert!(r.evaluations <= 24, "{} evaluations", r.evaluations);
     assert!((pl - 0.20847).abs() <= 1e-3 * 0.20847, "PL {pl}");
     let kkt = r.kkt.as_ref().expect("filed");
     assert!(kkt.residual() <= 1e-6, "{kkt:?}");
@@ -134,6 +173,39 @@ fn sqp_on_the_benchmark_converges_and_prices_lift() {
     let (_, _, low) = solve("0.0198");
     let (_, _, high) = solve("0.0202");
     let difference = (high - low) / 0.0004;
-    assert!((price - difference).abs() <= 0.03 * difference.abs(), "price {price}, difference {difference}");
+    assert!(
+        (price - difference).abs() <= 0.03 * difference.abs(),
+        "price {price}, difference {difference}"
+    );
 }
 
+/// From a start in the basin of the best design any method finds (k_α
+/// 4e-4, k_φ 6e-3, 45°; the global method's best is PL 0.22613 at 51.5°),
+/// sqp is within 0.1 % of it in ≤ 32 evaluations (measured 21, converged).
+#[test]
+#[ignore = "one wing optimisation, about 8 s"]
+fn sqp_in_the_best_basin_reaches_the_best_design() {
+    let d = benchmark(&[
+        "optimize.variables.k_alpha_nm_per_rad.start=4e-4",
+        "optimize.variables.k_phi_nm_per_rad.start=6e-3",
+        "optimize.variables.amplitude_deg.start=45",
+    ]);
+    let s = Settings {
+        method: Method::Sqp,
+        budget: 40,
+        start: d.start(),
+        ..Settings::default()
+    };
+    let r = optimize(&d, &s, None).expect("runs");
+    let hit = r
+        .history
+        .iter()
+        .position(|h| h.is_feasible() && h.objective().is_some_and(|f| f >= 0.22613 * (1.0 - 1e-3)))
+        .map(|i| i + 1);
+    assert!(
+        hit.is_some_and(|h| h <= 32),
+        "first within 0.1 %: {hit:?} ({} evaluations, {})",
+        r.evaluations,
+        r.stop_reason
+    );
+}

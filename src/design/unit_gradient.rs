@@ -17,6 +17,9 @@ use crate::optimize::Gradients;
 use crate::physics::model::Model;
 use crate::simulate::SimError;
 
+/// One quantity of [`Quantities`].
+type Pick = fn(&Quantities) -> f64;
+
 impl WingDesign {
     /// The exact gradients at `x` (unit box): from the evaluation's own
     /// final cycle when it is still kept, else from a fresh simulation
@@ -45,14 +48,14 @@ impl WingDesign {
                 Scale::Log => v.at_unit(u) * (v.max / v.min).ln(),
             })
             .collect();
-        let row = |q: fn(&Quantities) -> f64, factor: f64| -> Vec<f64> {
+        let row = |q: Pick, factor: f64| -> Vec<f64> {
             g.derivatives
                 .iter()
                 .zip(&per_unit)
                 .map(|((_, d), w)| factor * q(d) * w)
                 .collect()
         };
-        let (pl, power): (fn(&Quantities) -> f64, fn(&Quantities) -> f64) = match self.power() {
+        let (pl, power): (Pick, Pick) = match self.power() {
             PowerMeasure::Net => (|q| q.lift_per_power_n_per_w, |q| q.mean_power_w),
             PowerMeasure::Positive => (
                 |q| q.lift_per_positive_power_n_per_w,

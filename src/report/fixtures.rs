@@ -52,6 +52,8 @@ pub(crate) mod tests {
             alternatives,
             history,
             reused: 0,
+            gradients: 0,
+            kkt: None,
         }
     }
 

@@ -634,6 +634,37 @@ mod tests {
 
         let text = optimize_text("t", &report);
         assert!(text.contains("best feasible (evaluation 5)"), "{text}");
+        assert!(summary.get("kkt").is_none(), "no KKT test without sqp");
         std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    /// A filed KKT test at a point with the lift constraint active: the
+    /// multiplier λ gives dPL/dL_min = −λ/L_min and the elasticity −λ/PL.
+    #[test]
+    fn kkt_report_prices_lift() {
+        let problem = ProblemFile::from_toml(HAWKMOTH_BENCHMARK, "t", &[]).unwrap();
+        let design = problem.design(None).unwrap();
+        let mut run = sample_run();
+        let index = 5;
+        if let Ok(e) = run.history[index].outcome.as_mut() {
+            e.constraints[0] = 0.0;
+        }
+        let pl = run.history[index].objective().unwrap();
+        run.kkt = Some(crate::optimize::Kkt {
+            index,
+            stationarity: 2e-7,
+            complementarity: 0.0,
+            feasibility: 0.0,
+            multipliers: vec![0.0134],
+        });
+        let k = KktReport::new(&design, &run).unwrap();
+        assert_eq!(k.residual, 2e-7);
+        assert_eq!(k.multipliers["min_lift_n"], 0.0134);
+        assert!((k.price_of_lift_per_n.unwrap() + 0.0134 / 0.02).abs() < 1e-12);
+        assert!((k.lift_elasticity.unwrap() + 0.0134 / pl).abs() < 1e-12);
+        let mut t = String::new();
+        kkt_text(&mut t, &k);
+        assert!(t.contains("KKT at evaluation 5: residual 2.0e-7"), "{t}");
+        assert!(t.contains("price of lift dPL/dL_min = -0.670 (N/W)/N"), "{t}");
     }
 }

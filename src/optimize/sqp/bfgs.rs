@@ -29,18 +29,17 @@ pub struct Bfgs {
 }
 
 impl Bfgs {
-    /// B = max(1, `size`) I (n × n).
-    pub fn new(n: usize, size: f64) -> Bfgs {
+    /// B = I (n × n).
+    pub fn new(n: usize) -> Bfgs {
         Bfgs {
-            b: DMatrix::identity(n, n) * size.max(1.0),
+            b: DMatrix::identity(n, n),
             updated: false,
         }
     }
 
-    /// Back to B = max(1, `size`) I (after a step the line search could
-    /// not accept).
-    pub fn reset(&mut self, size: f64) {
-        *self = Bfgs::new(self.b.nrows(), size);
+    /// Back to B = I (after a step the line search could not accept).
+    pub fn reset(&mut self) {
+        *self = Bfgs::new(self.b.nrows());
     }
 
     /// The damped update with step `s` and gradient change `y`; a step
@@ -76,11 +75,11 @@ mod tests {
 
     /// On a quadratic with Hessian H the undamped update satisfies the
     /// secant equation B₊s = y; with negative curvature (sᵀy < 0) the
-    /// damped B₊ stays positive definite and sᵀB₊s = 0.2 sᵀBs·… > 0.
+    /// damped B₊ stays positive definite.
     #[test]
     fn secant_equation_and_damping() {
         let h = DMatrix::from_row_slice(2, 2, &[4.0, 1.0, 1.0, 3.0]);
-        let mut b = Bfgs::new(2, 1.0);
+        let mut b = Bfgs::new(2);
         let s = DVector::from_vec(vec![0.3, -0.2]);
         b.update(&s, &(&h * &s));
         assert!((&b.b * &s - &h * &s).amax() < 1e-12);

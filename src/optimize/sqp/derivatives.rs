@@ -125,8 +125,8 @@ fn differences(runner: &Runner<'_>, bounds: &Bounds, p: &mut Point, missing: &Mi
             found[j] = i;
         }
     }
-    for j in 0..n {
-        let r = runner.record(found[j]?);
+    for (j, slot) in found.iter().enumerate() {
+        let r = runner.record((*slot)?);
         // The step as taken (the box maps round).
         let h = bounds.to_unit(&r.x)[j] - p.u[j];
         let e = r.outcome.ok()?;

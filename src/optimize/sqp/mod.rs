@@ -63,9 +63,6 @@ const MIN_BOUND: f64 = 0.01;
 const QP_TOL: f64 = 1e-10;
 /// Distance (unit box) within which a QP step is put onto a bound.
 const SNAP: f64 = 1e-7;
-/// The length (∞-norm, unit box) of the first step along −∇F: B starts as
-/// max(1, ‖∇F‖∞ / FIRST_STEP) I.
-const FIRST_STEP: f64 = 0.2;
 /// Halvings toward the box centre of a start point whose evaluation fails.
 const START_SHRINKS: usize = 8;
 
@@ -104,7 +101,7 @@ pub fn solve(
         return (stop, None);
     };
     let n = x.u.len();
-    let mut bfgs = Bfgs::new(n, 1.0);
+    let mut bfgs = Bfgs::new(n);
     let mut rho = 0.0_f64;
     let mut fresh = true;
     let mut bound = 1.0_f64;
@@ -116,7 +113,7 @@ pub fn solve(
             if fresh {
                 return (StopReason::Stalled, Some(x.index));
             }
-            bfgs.reset(1.0);
+            bfgs.reset();
             fresh = true;
             continue;
         };
@@ -161,7 +158,7 @@ pub fn solve(
             Search::Rejected if fresh => return (StopReason::Stalled, Some(x.index)),
             Search::Rejected => {
                 bound = 1.0;
-                bfgs.reset(1.0);
+                bfgs.reset();
                 fresh = true;
                 continue;
             }
