@@ -100,7 +100,7 @@ pub struct OptResult {
     /// Evaluations of `history` taken from `Runner::replay` records
     /// instead of being computed.
     pub reused: usize,
-    /// Gradients the problem computed ([`Runner::gradient`]; not in the
+    /// Gradients the problem computed (`Runner::gradient`; not in the
     /// evaluation budget, finite differences are evaluations).
     pub gradients: usize,
     /// The first-order optimality test at the method's final iterate,
