@@ -209,3 +209,25 @@ fn sqp_in_the_best_basin_reaches_the_best_design() {
         r.stop_reason
     );
 }
+
+/// A run resumed from the first records of an earlier one (`--resume`:
+/// the gradients are computed again, the evaluations replayed) is the
+/// uninterrupted run, record for record.
+#[test]
+fn a_resumed_sqp_run_is_the_uninterrupted_run() {
+    for a in analytic() {
+        let s = reference_settings(Method::Sqp, &a.problem);
+        let full = run(&a);
+        let recorded: Vec<_> = full.history[..full.history.len() / 2]
+            .iter()
+            .map(|r| (r.x.clone(), r.outcome.clone()))
+            .collect();
+        let resumed = flapopt::optimize::Runner::new(&a, &s)
+            .expect("valid")
+            .replay(recorded)
+            .run()
+            .expect("runs");
+        assert_eq!(resumed.history, full.history, "{}", a.problem.name);
+        assert_eq!(resumed.kkt, full.kkt, "{}", a.problem.name);
+    }
+}
