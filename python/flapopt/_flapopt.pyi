@@ -63,7 +63,7 @@ class Problem:
         (``flapopt optimize``).
 
         ``method`` is one of ``"nelder-mead"``, ``"pso"``, ``"surrogate"``,
-        ``"hybrid"``, ``"global"``; ``method``, ``budget`` (simulations) and
+        ``"hybrid"``, ``"global"``, ``"sqp"``; ``method``, ``budget`` (simulations) and
         ``seed`` default to the file's ``optimize.*`` values, then to the
         optimizer's defaults; ``min_lift`` (N) replaces the lift constraint.
         Equal seeds give the command line's run.
