@@ -1,26 +1,32 @@
 //! Gradient-based SQP with a damped-BFGS Hessian and an l1-merit line
 //! search (method `sqp`; docs/optimizers.md, *sqp*).
 //!
-//! The method works in the unit box u ∈ [0, 1]ⁿ (uⱼ = (xⱼ − lⱼ)/(uⱼ − lⱼ)),
+//! The method works in the unit box u ∈ [0, 1]ⁿ of its region [l, h]
+//! (uⱼ = (xⱼ − lⱼ)/(hⱼ − lⱼ)),
 //! on the minimisation form F = −f, with the derivatives of
 //! [`derivatives`]: the problem's gradients where it supplies them, forward
 //! differences through the runner where it does not. At the iterate u:
 //!
 //! 1. **QP.** The step d solves
 //!
-//!    minimise ½ dᵀBd + ∇Fᵀd  s.t.  gᵢ + ∇gᵢᵀd ≥ 0,  −u ≤ d ≤ 1 − u,
+//!    minimise ½ dᵀBd + ∇Fᵀd  s.t.  gᵢ + ∇gᵢᵀd ≥ 0,  −u ≤ d ≤ 1 − u,  |dⱼ| ≤ Δ,
 //!
 //!    with B the damped-BFGS approximation of the Lagrangian's Hessian
 //!    ([`bfgs`]), solved by Clarabel through the surrogate method's
 //!    [`Subproblem`] (its trust region set wider than the box, so inactive;
 //!    when the linearised constraints have no solution in the box, its
 //!    restoration step minimises their l1 violation first). The QP's duals
-//!    are the multipliers λ ≥ 0.
+//!    are the multipliers λ ≥ 0. The step bound Δ starts at 1, doubles
+//!    (up to 1) after a full step and is max(2α‖d‖∞, [`MIN_BOUND`]) after
+//!    a step the line search shortened to α.
 //! 2. **KKT test.** With those λ, the residuals of [`Kkt`] (stationarity
 //!    of the Lagrangian projected on the active bounds, complementarity,
 //!    feasibility) are filed with the runner; the run has `Converged` when
 //!    the largest is ≤ `tol`, and stops with `Tolerance` when the step is
-//!    shorter than `tol` (∞-norm, unit box) without passing it.
+//!    shorter than `tol` (∞-norm, unit box) without passing it. A final
+//!    iterate that violates constraints by rounding is followed by one
+//!    evaluation that corrects their linearisation twice over, so the run
+//!    ends with a feasible point beside it.
 //! 3. **Line search** on the l1 merit φ(u) = F(u) + ρ Σᵢ max(0, −gᵢ(u)),
 //!    ρ ≥ 2 maxᵢ λᵢ (raised, never lowered, so φ is exact: Nocedal & Wright,
 //!    *Numerical Optimization*, 2006, Th. 17.3). Its directional derivative
@@ -58,7 +64,7 @@ pub const MAX_TRIALS: usize = 8;
 /// The Armijo fraction of the predicted merit decrease.
 const ARMIJO: f64 = 1e-4;
 /// The smallest step bound (∞-norm, unit box) a short step sets.
-const MIN_BOUND: f64 = 0.01;
+pub const MIN_BOUND: f64 = 0.01;
 /// Clarabel's gap and feasibility tolerance for the QP.
 const QP_TOL: f64 = 1e-10;
 /// Distance (unit box) within which a QP step is put onto a bound.
