@@ -30,49 +30,58 @@ fn first_hit(a: &Analytic, r: &OptResult) -> Option<usize> {
         .map(|i| i + 1)
 }
 
-/// The counts of docs/optimizers.md (sqp, analytic gradients, standard
-/// starts): evaluations to 1e-6, beside SciPy SLSQP's from
-/// `scripts/slsqp_hs.sh` (SciPy 1.17.1).
-const COUNTS: [(&str, usize); 7] = [
-    ("HS18", 8),
-    ("HS21", 7),
-    ("HS24", 2),
-    ("HS29", 26),
-    ("HS30", 13),
+/// SciPy 1.17.1's SLSQP on the same problems, gradients, boxes and starts:
+/// its evaluations (nfev) to the first point within 1e-6 of f* and 1e-8
+/// of feasibility, recorded from `sh scripts/slsqp_hs.sh` (docs/optimizers.md,
+/// *sqp: measurements*; the script runs in no test).
+const SLSQP: [(&str, usize); 7] = [
+    ("HS18", 9),
+    ("HS21", 3),
+    ("HS24", 5),
+    ("HS29", 11),
+    ("HS30", 11),
     ("HS35", 7),
-    ("HS65", 10),
+    ("HS65", 9),
 ];
 
-/// Every problem is solved to 1e-6 within 1.5 × its quoted count (+1),
-/// and the KKT test filed at the final iterate passes to 1e-5 (measured
-/// ≤ 3.8e-6, HS30, whose bound x₁ ≥ 1 and constraint are both active).
+/// sqp needs at most 2 evaluations more than SLSQP on each problem to
+/// 1e-6 (measured: as many on five, one more on HS18 and HS29) and at
+/// most 10 % more in all (measured 57 against 55); the KKT test filed at
+/// the final iterate passes to 1e-5 (measured ≤ 1e-6).
 #[test]
-fn sqp_solves_hs_to_1e6_and_passes_kkt() {
+fn sqp_solves_hs_to_1e6_as_fast_as_slsqp_and_passes_kkt() {
+    let (mut ours, mut theirs) = (0, 0);
     for a in analytic() {
         let r = run(&a);
         let name = a.problem.name;
-        let (_, quoted) = COUNTS
+        let (_, slsqp) = SLSQP
             .iter()
             .find(|(n, _)| *n == name)
             .copied()
-            .expect("quoted");
+            .expect("recorded");
         let hit = first_hit(&a, &r);
-        let limit = quoted + quoted / 2 + 1;
         assert!(
-            hit.is_some_and(|h| h <= limit),
-            "{name}: first hit {hit:?}, quoted {quoted} ({} evaluations, {})",
+            hit.is_some_and(|h| h <= slsqp + 2),
+            "{name}: first hit {hit:?}, SLSQP {slsqp} ({} evaluations, {})",
             r.evaluations,
             r.stop_reason
         );
+        ours += hit.unwrap_or(usize::MAX / 16);
+        theirs += slsqp;
         let kkt = r.kkt.as_ref().expect("sqp files its KKT test");
         assert!(kkt.residual() <= 1e-5, "{name}: {kkt:?}");
         println!(
-            "{name}: first hit {hit:?}, {} evaluations, {} gradients, KKT {:.1e}",
+            "{name}: first hit {hit:?} (SLSQP {slsqp}), {} evaluations, {} gradients, KKT {:.1e}",
             r.evaluations,
             r.gradients,
             kkt.residual()
         );
     }
+    println!("in all: sqp {ours}, SLSQP {theirs}");
+    assert!(
+        10 * ours <= 11 * theirs,
+        "sqp {ours} against SLSQP {theirs}"
+    );
 }
 
 /// The multipliers sqp reports are the known ones: HS18 λ = (0.2, 0) and
@@ -181,7 +190,7 @@ fn sqp_on_the_benchmark_converges_and_prices_lift() {
 
 /// From a start in the basin of the best design any method finds (k_α
 /// 4e-4, k_φ 6e-3, 45°; the global method's best is PL 0.22613 at 51.5°),
-/// sqp is within 0.1 % of it in ≤ 32 evaluations (measured 21, converged).
+/// sqp is within 0.1 % of it in ≤ 32 evaluations (measured 23, converged).
 #[test]
 #[ignore = "one wing optimisation, about 8 s"]
 fn sqp_in_the_best_basin_reaches_the_best_design() {

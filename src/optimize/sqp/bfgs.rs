@@ -10,9 +10,11 @@
 //! where the Lagrangian has negative curvature (M. J. D. Powell, *A fast
 //! algorithm for nonlinearly constrained optimization calculations*,
 //! LNM 630, 1978; Nocedal & Wright, *Numerical Optimization*, 2006,
-//! Procedure 18.2). Before the first update B = I is rescaled to
-//! (yᵀy / sᵀy) I when sᵀy > 0 (Shanno–Phua), which sets its size from the
-//! problem's own curvature.
+//! Procedure 18.2). B starts as a positive diagonal B₀ (the identity in
+//! the problem's coordinates, [`super`]); a first update asked to rescale
+//! multiplies it by yᵀB₀⁻¹y / sᵀy when sᵀy > 0 (Shanno–Phua: the
+//! identity's scale set from the problem's own curvature along s,
+//! Nocedal & Wright eq. 6.20, here in the metric of B₀).
 
 use nalgebra::{DMatrix, DVector};
 
@@ -24,30 +26,35 @@ const DAMP: f64 = 0.2;
 pub struct Bfgs {
     /// The matrix B.
     pub b: DMatrix<f64>,
-    /// Whether B has been updated (or rescaled) since it was last I.
+    /// Whether B has been updated (or rescaled) since it was last B₀.
     updated: bool,
+    /// The diagonal of B₀.
+    initial: DVector<f64>,
 }
 
 impl Bfgs {
-    /// B = I (n × n).
-    pub fn new(n: usize) -> Bfgs {
+    /// B = B₀ = diag(`initial`), every entry positive.
+    pub fn new(initial: DVector<f64>) -> Bfgs {
         Bfgs {
-            b: DMatrix::identity(n, n),
+            b: DMatrix::from_diagonal(&initial),
             updated: false,
+            initial,
         }
     }
 
-    /// Back to B = I (after a step the line search could not accept).
+    /// Back to B = B₀ (after a step the line search could not accept).
     pub fn reset(&mut self) {
-        *self = Bfgs::new(self.b.nrows());
+        *self = Bfgs::new(self.initial.clone());
     }
 
-    /// The damped update with step `s` and gradient change `y`; a step
+    /// The damped update with step `s` and gradient change `y`, B₀
+    /// rescaled first when `rescale` and this is the first update; a step
     /// too short to carry curvature (sᵀBs not positive) leaves B as it is.
-    pub fn update(&mut self, s: &DVector<f64>, y: &DVector<f64>) {
+    pub fn update(&mut self, s: &DVector<f64>, y: &DVector<f64>, rescale: bool) {
         let sy = s.dot(y);
-        if !self.updated && sy > 0.0 {
-            self.b *= y.dot(y) / sy;
+        if !self.updated && rescale && sy > 0.0 {
+            let yby = y.iter().zip(&self.initial).map(|(v, w)| v * v / w).sum::<f64>();
+            self.b *= yby / sy;
         }
         self.updated = true;
         let bs = &self.b * s;
@@ -79,13 +86,13 @@ mod tests {
     #[test]
     fn secant_equation_and_damping() {
         let h = DMatrix::from_row_slice(2, 2, &[4.0, 1.0, 1.0, 3.0]);
-        let mut b = Bfgs::new(2);
+        let mut b = Bfgs::new(DVector::from_element(2, 1.0));
         let s = DVector::from_vec(vec![0.3, -0.2]);
-        b.update(&s, &(&h * &s));
+        b.update(&s, &(&h * &s), true);
         assert!((&b.b * &s - &h * &s).amax() < 1e-12);
         let neg = DMatrix::from_row_slice(2, 2, &[-1.0, 0.0, 0.0, 1.0]);
         let s = DVector::from_vec(vec![1.0, 0.1]);
-        b.update(&s, &(&neg * &s));
+        b.update(&s, &(&neg * &s), true);
         let eig = b.b.clone().symmetric_eigen().eigenvalues;
         assert!(eig.iter().all(|&v| v > 0.0), "{eig}");
     }

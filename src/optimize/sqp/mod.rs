@@ -12,7 +12,9 @@
 //!    minimise ½ dᵀBd + ∇Fᵀd  s.t.  gᵢ + ∇gᵢᵀd ≥ 0,  −u ≤ d ≤ 1 − u,  |dⱼ| ≤ Δ,
 //!
 //!    with B the damped-BFGS approximation of the Lagrangian's Hessian
-//!    ([`bfgs`]), solved by Clarabel through the surrogate method's
+//!    ([`bfgs`]; B₀ = I in the problem's coordinates, diag((hⱼ − lⱼ)²) in
+//!    the unit box, as SLSQP starts), solved by Clarabel through the
+//!    surrogate method's
 //!    [`Subproblem`] (its trust region set wider than the box, so inactive;
 //!    when the linearised constraints have no solution in the box, its
 //!    restoration step minimises their l1 violation first). The QP's duals
@@ -27,20 +29,31 @@
 //!    iterate that violates constraints by rounding is followed by one
 //!    evaluation that corrects their linearisation twice over, so the run
 //!    ends with a feasible point beside it.
-//! 3. **Line search** on the l1 merit φ(u) = F(u) + ρ Σᵢ max(0, −gᵢ(u)),
-//!    ρ ≥ 2 maxᵢ λᵢ (raised, never lowered, so φ is exact: Nocedal & Wright,
-//!    *Numerical Optimization*, 2006, Th. 17.3). Its directional derivative
-//!    along d is D = ∇Fᵀd + ρ (‖(g + ∇gᵀd)⁻‖₁ − ‖g⁻‖₁) < 0 (ρ is raised
-//!    further when a restoration step needs it). The step length α starts
+//! 3. **Line search** on the l1 merit φ(u) = F(u) + Σᵢ μᵢ max(0, −gᵢ(u))
+//!    with penalties μᵢ ← max(2λᵢ, (μᵢ + 2λᵢ)/2): Kraft's averaging rule
+//!    (D. Kraft, *A software package for sequential quadratic
+//!    programming*, DFVLR-FB 88-28, 1988, the rule of SLSQP, there towards
+//!    λᵢ), which lets a penalty raised early fall back as the
+//!    iterates settle, here towards 2λᵢ so φ stays an exact penalty with
+//!    margin (Nocedal & Wright, *Numerical Optimization*, 2006, Th. 17.3:
+//!    μᵢ > λᵢ; at μᵢ = λᵢ the wing's runs cycle). Its directional
+//!    derivative along d is
+//!    D = ∇Fᵀd + Σᵢ μᵢ ((gᵢ + ∇gᵢᵀd)⁻ − gᵢ⁻); when the objective rises
+//!    along d faster than half the penalised violation falls, the μᵢ of
+//!    the constraints d reduces are raised until D ≤ −½ Σᵢ μᵢ (gᵢ⁻ −
+//!    (gᵢ + ∇gᵢᵀd)⁻) < 0. The step length α starts
 //!    at 1 and is accepted when φ(u + αd) ≤ φ(u) + 10⁻⁴ α D (Armijo); else
 //!    α shrinks to the minimiser of the quadratic through φ(u), D and
 //!    φ(u + αd), kept in [0.1α, 0.5α], and to α/2 when the evaluation
 //!    failed (no periodic state, a NaN): a failure is a rejected trial.
-//!    After [`MAX_TRIALS`] rejections B is reset to I and the iteration is
+//!    After [`MAX_TRIALS`] rejections B is reset to B₀ and the iteration is
 //!    made again; a second failure in a row ends the run (`Stalled`).
 //! 4. **Update.** At the accepted point the derivatives are taken again and
 //!    B is updated with s = αd and the change of ∇ℒ = ∇F − Σ λᵢ∇gᵢ at the
-//!    new λ.
+//!    new λ. When the first line search after B₀ shortened its step, B₀'s
+//!    scale was too small for the problem's curvature and the first update
+//!    rescales it (Shanno–Phua, [`bfgs`]); after a full first step B₀ is
+//!    kept, as SLSQP keeps it.
 //!
 //! Each iteration costs one evaluation and one gradient when the line
 //! search takes the full step and the problem differentiates everything,
@@ -55,7 +68,6 @@ use super::kkt::Kkt;
 use super::runner::{Runner, Solver};
 use super::settings::{Bounds, OptError, StopReason};
 use super::surrogate::subproblem::Subproblem;
-use super::surrogate::trust_region::merit;
 use bfgs::Bfgs;
 use derivatives::Point;
 
@@ -107,8 +119,10 @@ pub fn solve(
         return (stop, None);
     };
     let n = x.u.len();
-    let mut bfgs = Bfgs::new(n);
-    let mut rho = 0.0_f64;
+    // B₀ = I in the problem's coordinates: diag((hⱼ − lⱼ)²) in the unit box.
+    let widths = region.lower.iter().zip(&region.upper).map(|(l, h)| (h - l).powi(2));
+    let mut bfgs = Bfgs::new(DVector::from_iterator(n, widths));
+    let mut mu = vec![0.0_f64; x.g.len()];
     let mut fresh = true;
     let mut bound = 1.0_f64;
     loop {
@@ -135,23 +149,35 @@ pub fn solve(
             };
             return (stop, Some(x.index));
         }
-        let lmax = lambda.iter().fold(0.0_f64, |a, &l| a.max(l));
-        rho = rho.max(2.0 * lmax);
-        let viol = |g: &mut dyn Iterator<Item = f64>| g.map(|c| (-c).max(0.0)).sum::<f64>();
-        let v0 = viol(&mut x.g.iter().copied());
-        let vlin = viol(&mut x.g.iter().zip(&x.dg).map(|(c, a)| c + a.dot(&d)));
-        let slope = x.df.dot(&d);
-        if v0 > vlin && slope + rho * (vlin - v0) > -0.5 * rho * (v0 - vlin) {
-            rho = rho.max(2.0 * slope / (v0 - vlin));
+        let m = x.g.len();
+        // Kraft's penalty update, then the raise that makes d a descent
+        // direction of the merit (module docs, 3).
+        for (w, &l) in mu.iter_mut().zip(&lambda) {
+            *w = (2.0 * l).max(0.5 * (*w + 2.0 * l));
         }
-        let descent = slope + rho * (vlin - v0);
+        let v0: Vec<f64> = x.g.iter().map(|c| (-c).max(0.0)).collect();
+        let vlin: Vec<f64> = x.g.iter().zip(&x.dg).map(|(c, a)| (-(c + a.dot(&d))).max(0.0)).collect();
+        let slope = x.df.dot(&d);
+        let weighted = |mu: &[f64]| (0..m).map(|j| mu[j] * (v0[j] - vlin[j])).sum::<f64>();
+        let reduced: f64 = (0..m).map(|j| v0[j] - vlin[j]).sum();
+        if reduced > 0.0 && slope - weighted(&mu) > -0.5 * weighted(&mu) {
+            let need = 2.0 * slope / reduced;
+            for j in 0..m {
+                if v0[j] > vlin[j] {
+                    mu[j] = mu[j].max(need);
+                }
+            }
+        }
+        let descent = slope - weighted(&mu);
         let accepted = if descent < 0.0 {
-            line_search(runner, region, &x, &d, rho, descent)
+            line_search(runner, region, &x, &d, &mu, descent)
         } else {
             Search::Rejected
         };
+        let full;
         let i = match accepted {
             Search::Accepted(i, alpha) => {
+                full = alpha == 1.0;
                 let taken = alpha * d.amax();
                 bound = if alpha == 1.0 {
                     bound.max(2.0 * taken).min(1.0)
@@ -179,7 +205,7 @@ pub fn solve(
         };
         let s = &next.u - &x.u;
         let y = lagrangian_gradient(&next, &lambda) - lagrangian_gradient(&x, &lambda);
-        bfgs.update(&s, &y);
+        bfgs.update(&s, &y, !full);
         fresh = false;
         x = next;
     }
@@ -281,10 +307,11 @@ fn line_search(
     region: &Bounds,
     x: &Point,
     d: &DVector<f64>,
-    rho: f64,
+    mu: &[f64],
     descent: f64,
 ) -> Search {
-    let phi0 = merit(rho, -x.f, x.g.iter().copied());
+    let merit = |f: f64, g: &[f64]| f + mu.iter().zip(g).map(|(w, c)| w * (-c).max(0.0)).sum::<f64>();
+    let phi0 = merit(x.f, &x.g);
     let mut alpha = 1.0_f64;
     for _ in 0..MAX_TRIALS {
         let u = (&x.u + alpha * d).map(|v| v.clamp(0.0, 1.0));
@@ -293,7 +320,7 @@ fn line_search(
         };
         match runner.record(i).outcome {
             Ok(e) => {
-                let phi = merit(rho, e.objective, e.constraints.iter().copied());
+                let phi = merit(-e.objective, &e.constraints);
                 if phi <= phi0 + ARMIJO * alpha * descent {
                     return Search::Accepted(i, alpha);
                 }
