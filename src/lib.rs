@@ -126,6 +126,6 @@ pub use problem::{
     parse_overrides, Override, ProblemError, ProblemFile, DEFAULT_ORIGIN, HAWKMOTH_BENCHMARK,
 };
 pub use simulate::{
-    simulate, simulate_from, Amplitudes, PeriodicState, Place, SimError, SimResult, Stability,
-    StabilityVerdict, Stats, Status, TimeSeries, Verdict, Violation,
+    simulate, simulate_from, Amplitudes, PeriodicState, Place, RefinementWork, SimError, SimResult,
+    Stability, StabilityVerdict, Stats, Status, TimeSeries, Verdict, Violation,
 };

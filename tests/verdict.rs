@@ -63,3 +63,59 @@ fn no_flip_of_the_verdict_between_designs_1e_9_apart() {
         assert!(worst < 2e-7, "{name}: max |μ| moved by {worst:e}");
     }
 }
+
+/// The verdict's refinement is counted in `stats.verdict_refinement`, and
+/// it is the solve that `simulate_from` runs by itself at twice the steps
+/// from the same orbit, on the cycle map where the half-period search
+/// handed the orbit over. At the default optimum (k_α 3.8044e-4, k_φ
+/// 5.7598e-3, 43.105°; an orbit the cycle map's shooting finds, |μ| 0.876
+/// at 400 steps, inside the refinement band) one refinement at 800 steps
+/// resolves it; measured 8 800 steps, 17 360 Newton iterations and 2 405
+/// exact Jacobians (the half-period search first: 30 783 and 7 271).
+#[test]
+fn the_refinement_is_counted_and_shoots_on_the_cycle_map() {
+    use flapopt::params::Acceleration;
+    let p = at(
+        &file("hawkmoth_benchmark.toml"),
+        [
+            3.8044328014298276e-4,
+            5.7597677919230495e-3,
+            43.10514081781239,
+        ],
+        3,
+        0.0,
+    );
+    let r = flapopt::simulate(&p).expect("simulates");
+    assert_eq!(
+        r.status.solver,
+        Acceleration::Shooting,
+        "handed over to the cycle map"
+    );
+    assert_eq!(r.stability.verdict_steps, 800);
+    let work = r.stats.verdict_refinement;
+    assert_eq!(work.solves, 1);
+    let mut fine = p.clone();
+    fine.numerics.steps_per_cycle = 800;
+    fine.numerics.acceleration = Acceleration::Shooting;
+    let alone = flapopt::simulate_from(&fine, &r.periodic_state).expect("refines");
+    assert_eq!(
+        (
+            work.cycles,
+            work.steps,
+            work.newton_iterations,
+            work.jacobians
+        ),
+        (
+            alone.stats.cycles,
+            alone.stats.steps,
+            alone.stats.newton_iterations,
+            alone.stats.jacobians
+        )
+    );
+    // Far from the boundary (the benchmark file's design, |μ| 0.699 at
+    // 400 steps) nothing is refined and nothing is counted.
+    let far = flapopt::simulate(&file("hawkmoth_benchmark.toml")).expect("simulates");
+    assert!((far.stability.max_floquet_modulus - 0.6988).abs() < 1e-3);
+    assert_eq!(far.stability.verdict_steps, 400);
+    assert_eq!(far.stats.verdict_refinement, Default::default());
+}

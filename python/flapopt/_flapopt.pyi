@@ -140,7 +140,9 @@ class SimResult:
     @property
     def stats(self) -> Dict[str, Any]:
         """Work counters: ``cycles``, ``steps``, ``newton_iterations``, ...,
-        ``steps_per_cycle``."""
+        ``steps_per_cycle``, and ``verdict_refinement`` (a dict: ``solves``,
+        ``cycles``, ``steps``, ``newton_iterations``, ``jacobians`` of the
+        verdict's refinement at finer steps, zero where none was made)."""
     @property
     def status(self) -> Dict[str, Any]:
         """How the periodic state was found: ``solver``, ``requested``,

@@ -29,6 +29,34 @@ pub struct Stats {
     pub steps_per_cycle: usize,
     /// Scaled cycle-start mismatch ‖X(T) − X(0)‖ of the final cycle.
     pub periodic_residual: f64,
+    /// The verdict's refinement (the orbit solved again at finer steps,
+    /// docs/numerics.md, *The verdict's error*), apart from the counters
+    /// above; zero where the verdict was not refined.
+    #[serde(default)]
+    pub verdict_refinement: RefinementWork,
+}
+
+/// The work of the verdict's refinement solves.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, serde::Deserialize)]
+pub struct RefinementWork {
+    /// Solves at finer steps started (each from the last one's orbit).
+    pub solves: usize,
+    /// Cycles, Newmark steps, Newton iterations and exact Jacobians of the
+    /// solves that converged (a failed one ends the refinement).
+    pub cycles: usize,
+    pub steps: usize,
+    pub newton_iterations: usize,
+    pub jacobians: usize,
+}
+
+impl RefinementWork {
+    /// Counts the solve that produced `stats`.
+    pub fn add(&mut self, stats: &Stats) {
+        self.cycles += stats.cycles;
+        self.steps += stats.steps;
+        self.newton_iterations += stats.newton_iterations;
+        self.jacobians += stats.jacobians;
+    }
 }
 
 /// Time histories of the final (periodic) cycle, one entry per time step.

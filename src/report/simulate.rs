@@ -142,6 +142,19 @@ pub fn simulate_text(origin: &str, r: &SimResult) -> String {
         "  work                      {} steps ({} per cycle{refined}), {} Newton iterations, {} residuals, {} factorizations",
         s.steps, s.steps_per_cycle, s.newton_iterations, s.residual_evaluations, s.factorizations
     );
+    let v = &s.verdict_refinement;
+    if v.solves > 0 {
+        let _ = writeln!(
+            t,
+            "  verdict refinement        {} solve{} up to {} steps per cycle: {} steps, {} Newton iterations, {} exact Jacobians",
+            v.solves,
+            if v.solves == 1 { "" } else { "s" },
+            st.verdict_steps,
+            v.steps,
+            v.newton_iterations,
+            v.jacobians
+        );
+    }
     t
 }
 

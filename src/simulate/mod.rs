@@ -16,7 +16,7 @@ use crate::physics::model::Model;
 use crate::physics::{DofVec, NDOF};
 
 pub use crate::integrate::floquet::{Stability, StabilityVerdict};
-pub use crate::integrate::record::{Stats, TimeSeries};
+pub use crate::integrate::record::{RefinementWork, Stats, TimeSeries};
 
 /// How the periodic state was found: the solver and the final cycle-start
 /// mismatch against its tolerance (scaled units, docs/numerics.md).
@@ -484,7 +484,24 @@ fn search(
                     fallback_from: None,
                     refined_from: None,
                 };
-                let stability = refine_verdict(model, &attempt, &p.start, orbit_stability(model, &p));
+                // An orbit the half-period search handed over is not a
+                // stable symmetric one: its refinements shoot on the
+                // cycle map from the start.
+                let refine_with = PeriodicSettings {
+                    acceleration: if p.solver == Acceleration::Shooting {
+                        Acceleration::Shooting
+                    } else {
+                        attempt.acceleration
+                    },
+                    ..attempt
+                };
+                let stability = refine_verdict(
+                    model,
+                    &refine_with,
+                    &p.start,
+                    orbit_stability(model, &p),
+                    &mut p.stats.verdict_refinement,
+                );
                 let state = PeriodicState {
                     w: p.start.0.into(),
                     wd: p.start.1.into(),
@@ -556,11 +573,13 @@ pub const VERDICT_DOUBLINGS: usize = 3;
 /// [`VERDICT_DOUBLINGS`] times, until the margin exceeds the estimate
 /// (`resolved`). The finest multipliers are reported and `stable` is
 /// theirs. A refinement that fails leaves the last verdict unresolved.
+/// The solves' work is added to `work`.
 fn refine_verdict(
     model: &Model,
     set: &PeriodicSettings,
     start: &(DofVec, DofVec),
     mut s: Stability,
+    work: &mut RefinementWork,
 ) -> Stability {
     s.verdict_steps = set.steps_per_cycle;
     let mut last = s.max_floquet_modulus;
@@ -574,9 +593,11 @@ fn refine_verdict(
         if at.steps_per_cycle > crate::params::MAX_STEPS_PER_CYCLE {
             break;
         }
+        work.solves += 1;
         let Ok(p) = steady_state_from(model, &at, Some(&from)) else {
             break;
         };
+        work.add(&p.stats);
         let fine = orbit_stability(model, &p);
         if !fine.max_floquet_modulus.is_finite() {
             break;
