@@ -557,7 +557,7 @@ fn orbit_stability(model: &Model, p: &crate::integrate::periodic::Periodic) -> S
 }
 
 /// Margins | |μ| − 1 | below which the verdict is refined
-/// ([`refine_verdict`]): five times the largest change of the largest
+/// (the private `refine_verdict`): five times the largest change of the largest
 /// multiplier from 400 to 1600 steps per cycle at the damped optima
 /// (0.05, docs/numerics.md, *The verdict's error*).
 pub const VERDICT_BAND: f64 = 0.25;
