@@ -10,14 +10,14 @@ use flapopt::problem::ProblemFile;
 fn main() {
     let designs = [
         (
-            "benchmark optimum",
+            "50-strip benchmark optimum",
             "problems/hawkmoth_benchmark.toml",
             3.7652e-4,
             5.8294e-3,
             43.705,
         ),
         (
-            "Nano Hummingbird optimum",
+            "50-strip Nano Hummingbird optimum",
             "problems/nano_hummingbird.toml",
             1.3076e-3,
             1.5822e-2,

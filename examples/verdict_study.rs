@@ -304,18 +304,18 @@ fn main() {
         Some("diagnose") => {
             for (name, file, design) in [
                 (
-                    "benchmark optimum",
+                    "benchmark design",
                     "hawkmoth_benchmark",
                     [3.3617720e-4, 1.01936107e-2, 51.541654],
                 ),
                 (
-                    "benchmark optimum of the 50-strip rule",
+                    "50-strip benchmark optimum",
                     "hawkmoth_benchmark",
                     [3.7652e-4, 5.8294e-3, 43.705],
                 ),
                 ("RoboBee optimum", "robobee", [3.8437822e-6, 3.3709176e-5, 20.0]),
                 (
-                    "Nano Hummingbird optimum",
+                    "Nano Hummingbird design near the stability boundary",
                     "nano_hummingbird",
                     [1.401308019763772e-3, 2.9964081856424178e-2, 55.98750434800276],
                 ),

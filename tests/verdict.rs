@@ -1,7 +1,7 @@
 //! The stability verdict near the optima it decides: designs 1e-9 apart
 //! (relative, in each design variable) get the same `stable` and nearly the
-//! same largest multiplier, at the default optimum (benchmark, paper's
-//! lossless plate) and the Nano Hummingbird optimum (its file's 2 %
+//! same largest multiplier, at the optima of the 50-strip rule of the
+//! benchmark (paper's lossless plate) and the Nano Hummingbird (its file's 2 %
 //! structural damping, docs/numerics.md, *Structural damping and the
 //! verdict*).
 
