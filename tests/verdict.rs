@@ -1,9 +1,9 @@
 //! The stability verdict near the optima it decides: designs 1e-9 apart
 //! (relative, in each design variable) get the same `stable` and nearly the
 //! same largest multiplier, at the optima of the 50-strip rule of the
-//! benchmark (paper's lossless plate) and the Nano Hummingbird (its file's 2 %
-//! structural damping, docs/numerics.md, *Structural damping and the
-//! verdict*).
+//! benchmark (paper's lossless plate) and the Nano Hummingbird, and the
+//! RoboBee optimum (the vehicles at their files' 2 % structural damping,
+//! docs/numerics.md, *Structural damping and the verdict*).
 
 use std::path::Path;
 
@@ -31,14 +31,16 @@ fn at(p: &Params, x: [f64; 3], i: usize, d: f64) -> Params {
 }
 
 /// Measured: the largest multiplier (0.8758, refined to 800 steps per
-/// cycle, and 0.5041 at 400) moves by at most 1.2e-8 (benchmark) and
-/// 4.9e-10 (Nano Hummingbird) over the ±1e-9 steps, asserted below 2e-7;
+/// cycle; 0.5041 and 0.3427 at 400) moves by at most 1.2e-8 (benchmark),
+/// 4.9e-10 (Nano Hummingbird) and 2.8e-9 (RoboBee, its optimum on the
+/// amplitude's lower bound) over the ±1e-9 steps, asserted below 2e-7;
 /// `stable` does not change.
 #[test]
 fn no_flip_of_the_verdict_between_designs_1e_9_apart() {
     for (name, x) in [
         ("hawkmoth_benchmark.toml", [3.7652e-4, 5.8294e-3, 43.705]),
         ("nano_hummingbird.toml", [1.3076e-3, 1.5822e-2, 52.579]),
+        ("robobee.toml", [3.8437822e-6, 3.3709176e-5, 20.0]),
     ] {
         let p = file(name);
         let base = flapopt::simulate(&at(&p, x, 3, 0.0)).unwrap_or_else(|e| panic!("{name}: {e}"));
