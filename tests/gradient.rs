@@ -10,7 +10,7 @@
 //! gradient is that of the discrete cycle at any resolution, and the
 //! periodic tolerance 1e-12 keeps the quotients' noise below 1e-8.
 
-use flapopt::design::gradient::Quantities;
+use flapopt::design::gradient::{orbit_gradient, Quantities};
 use flapopt::{
     simulate_from, simulate_with_gradient, Acceleration, DesignVariable, Params, PeriodicState,
     ProblemFile, ThoraxModel,
@@ -140,6 +140,48 @@ fn benchmark_gradient_matches_central_differences() {
     let (n, worst) = check(&coarse(Params::hawkmoth_benchmark()));
     assert!(n >= 20, "{n} converged");
     println!("benchmark: {n} pairs, worst {worst:.1e}");
+}
+
+/// The default half-period search: the gradient reuses the search's step
+/// data of the first half cycle, the second half's seen through the
+/// reflection, and agrees with central differences as the full cycle's
+/// does; and with the gradient from a sensitivity cycle marched afresh
+/// from the periodic state (elasticities, relative to each quantity's
+/// largest; measured: 4.1e-10).
+#[test]
+fn half_period_gradient_matches_central_differences() {
+    let mut p = coarse(Params::hawkmoth_benchmark());
+    p.numerics.acceleration = Acceleration::HalfPeriod;
+    let (r, g) = simulate_with_gradient(&p, &[]).unwrap();
+    assert_eq!(r.status.solver, Acceleration::HalfPeriod);
+    let kept = r.final_march.0.as_deref().unwrap();
+    assert_eq!(kept.local.len(), 51, "the first half's step data are kept");
+    let model = flapopt::physics::model::Model::new(&p).unwrap();
+    let mut states = kept.clone();
+    (states.local, states.matrices, states.monodromy) = (Vec::new(), Vec::new(), None);
+    let fresh = orbit_gradient(&model, 100, &r.periodic_state, Some(&states), &[]).unwrap();
+    // Each quantity's derivatives in elasticity form, against the largest.
+    let elastic = |g: &flapopt::Gradient| -> Vec<[f64; 7]> {
+        let q = g.values.named();
+        g.derivatives
+            .iter()
+            .zip(&g.at)
+            .map(|((_, d), x)| std::array::from_fn(|i| x * d.named()[i].1 / q[i].1))
+            .collect()
+    };
+    let (kept, fresh) = (elastic(&g), elastic(&fresh));
+    let mut apart = 0.0_f64;
+    for i in 0..7 {
+        let big = fresh.iter().map(|e| e[i].abs()).fold(0.0, f64::max);
+        for (a, b) in kept.iter().zip(&fresh) {
+            apart = apart.max((a[i] - b[i]).abs() / big);
+        }
+    }
+    assert!(apart <= 4e-9, "{apart:e}");
+    println!("half-period: kept and fresh step data {apart:.1e} apart");
+    let (n, worst) = check(&p);
+    assert!(n >= 20, "{n} converged");
+    println!("half-period: {n} pairs, worst {worst:.1e}");
 }
 
 /// The rigid thorax: the prescribed φ_w carries the amplitude and frequency.

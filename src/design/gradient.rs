@@ -12,8 +12,12 @@
 //! S Z_a₊ = −(f_w Z_w,p + f_ẇ Z_v,p) − G,  Z_w₊ = Z_w,p + βΔt² Z_a₊,  Z_v₊ = Z_v,p + γΔt Z_a₊,
 //!
 //! solved with the step sensitivities L = −S⁻¹(f_w, f_ẇ) and the factorised
-//! step matrices S of a sensitivity cycle. G has three parts, none copied
-//! from the residual:
+//! step matrices S of a sensitivity cycle: the periodic search's own, kept
+//! with the final cycle where its last tangent cycle began within
+//! [`MIRROR_LIMIT`] of the periodic state (on the half-period map the first
+//! half's, the second half's being R L (R ⊕ R) and R S R of the instant half
+//! a period earlier, [`Marched::step_at`]), else one marched afresh from
+//! the periodic state. G has three parts, none copied from the residual:
 //!
 //! - the root springs' explicit dependence on k_α, k_φ and the driver angle
 //!   (amplitude), from [`Model::spring_force`] in dual numbers;
@@ -36,6 +40,7 @@ use serde::Serialize;
 
 use super::DesignVariable;
 use crate::integrate::cycle::{march, Marched, Options};
+use crate::integrate::dynamics::Dynamics;
 use crate::integrate::newmark::Newmark;
 use crate::integrate::periodic::{Scale, MIRROR_LIMIT, SINGULAR_CUTOFF};
 use crate::integrate::record::Stats;
@@ -162,10 +167,11 @@ pub fn simulate_with_gradient(
 
 /// The derivatives at the periodic orbit from `start` (a periodic state of
 /// `model` at `steps` steps per cycle). `reference`, the search's final
-/// cycle from `start`, is used as it is when it carries its step
-/// sensitivities, else as the Newton start of each step of the sensitivity
-/// cycle marched from `start` (one Newton iteration a step instead of ~5);
-/// [`simulate`] keeps only its states.
+/// cycle from `start`, is used as it is when it carries the step data and
+/// monodromy of the search (as [`simulate`] keeps them where its last
+/// tangent cycle began within [`MIRROR_LIMIT`] of `start`), else as the
+/// Newton start of each step of the sensitivity cycle marched from `start`
+/// (one Newton iteration a step instead of ~5).
 pub fn orbit_gradient(
     model: &Model,
     steps: usize,
@@ -177,11 +183,13 @@ pub fn orbit_gradient(
     let nm = Newmark::new(model.drive.period(), steps, scale.rate * scale.rate, model.geom.span);
     let (w0, wd0) = (DofVec::from(start.w), DofVec::from(start.wd));
     let mut stats = Stats::default();
+    let r = model.half_period_reflection();
     let exact = reference.filter(|c| {
-        c.local.len() == steps + 1
+        c.states.len() == steps
             && c.monodromy.is_some()
             && c.mirror_offset <= MIRROR_LIMIT
             && c.start.w == w0
+            && (0..=steps).all(|k| c.step_at(k, steps, r.as_ref()).is_some())
     });
     let marched;
     let cycle = match exact {
@@ -197,7 +205,13 @@ pub fn orbit_gradient(
             &marched
         }
     };
-    let pass = Pass { model, nm, cycle, unit: Drive { amplitude: 1.0, ..model.drive } };
+    let pass = Pass {
+        model,
+        nm,
+        cycle,
+        reflection: r,
+        unit: Drive { amplitude: 1.0, ..model.drive },
+    };
     let zero = (Cols::zeros(), Cols::zeros());
     let end = pass.run(zero, |_, _| {}).ok_or(GradientError::Cycle { step: 0 })?;
     let z0 = orbit_derivative(&scale, cycle.monodromy.as_ref(), end)?;
@@ -244,6 +258,8 @@ struct Pass<'a> {
     model: &'a Model,
     nm: Newmark,
     cycle: &'a Marched,
+    /// The half-period reflection, for a cycle whose step data reach T/2.
+    reflection: Option<DofVec>,
     /// The drive of unit amplitude (φ is linear in φ_m).
     unit: Drive,
 }
@@ -340,13 +356,13 @@ impl Pass<'_> {
                 let (pw, pv) = self.nm.predict(&zw, &zv, &za);
                 (pw, pv, self.nm.coefficients())
             };
-            let l = c.local.get(k)?;
-            let (lw, lv) = (l.fixed_columns::<NDOF>(0), l.fixed_columns::<NDOF>(NDOF));
+            let step = c.step_at(k, c.states.len(), self.reflection.as_ref())?;
+            let (lw, lv) = (step.local.fixed_columns::<NDOF>(0), step.local.fixed_columns::<NDOF>(NDOF));
             let phi = self.driver(s.t);
             let (_, ev, ea) = self.known(s, &phi, true);
             // S⁻¹ G_L, the frequency's part, from the step sensitivities.
             let freq = -(lv * ev) + ea + lv * ea * cv + lw * ea * cq;
-            let solved = c.matrices.get(k)?.solve_many(&-self.explicit(s, &phi))?;
+            let solved = step.solve_many(&-self.explicit(s, &phi))?;
             za = lw * pw + lv * pv + solved - freq;
             zw = pw + za * cq;
             zv = pv + za * cv;

@@ -37,6 +37,40 @@ use crate::physics::{dof, DofMat, DofVec, NDOF};
 
 pub use super::state::{Monodromy, Sens, NX};
 
+/// A cycle's step data ([`Marched::local`], [`Marched::matrices`]), held
+/// apart from its states while a search reuses them.
+#[derive(Clone, Debug, Default)]
+pub struct Steps {
+    pub local: Vec<Sens>,
+    pub matrices: Vec<Jacobian>,
+}
+
+/// The step data at one instant: L_k and S_k, or for a second-half instant
+/// of a symmetric orbit those of the instant half a period earlier seen
+/// through the reflection R (`r`): R L (R ⊕ R) and R S R (module docs).
+#[derive(Clone, Copy, Debug)]
+pub struct StepAt<'a> {
+    pub local: Sens,
+    jac: &'a Jacobian,
+    r: Option<DofVec>,
+}
+
+impl StepAt<'_> {
+    /// Solve S_k X = B.
+    pub fn solve_many<const C: usize>(
+        &self,
+        b: &nalgebra::SMatrix<f64, NDOF, C>,
+    ) -> Option<nalgebra::SMatrix<f64, NDOF, C>> {
+        let Some(r) = self.r else {
+            return self.jac.solve_many(b);
+        };
+        let flip = |m: &nalgebra::SMatrix<f64, NDOF, C>| {
+            nalgebra::SMatrix::<f64, NDOF, C>::from_fn(|i, j| r[i] * m[(i, j)])
+        };
+        self.jac.solve_many(&flip(b)).map(|x| flip(&x))
+    }
+}
+
 /// The end state of a cycle and its recorded histories.
 #[derive(Clone, Debug)]
 pub struct Cycle {
@@ -108,10 +142,12 @@ pub struct Marched {
     pub states: Vec<State>,
     pub monodromy: Option<Monodromy>,
     /// The step sensitivities L_k = ∂ẅ_k/∂(w_p, ẇ_p) = −S⁻¹ (∂f/∂w, ∂f/∂ẇ)
-    /// at t = 0, Δt, …, T (empty without sensitivities).
+    /// at t = 0, Δt, …, T (empty without sensitivities; for the periodic
+    /// search's final cycle on the half-period map, to T/2 only:
+    /// [`Marched::step_at`]).
     pub local: Vec<Sens>,
-    /// The step matrices S_k at t = 0, Δt, …, T, factorised (empty
-    /// without sensitivities; the tangent propagation builds them anyway).
+    /// The step matrices S_k at the same instants, factorised (the tangent
+    /// propagation builds them anyway).
     pub matrices: Vec<Jacobian>,
     /// The largest distance between a second-half state and the reflected
     /// first-half state whose partial derivatives it took ([`Options::mirror`];
@@ -127,6 +163,22 @@ impl Marched {
             series.push(model, s);
         }
         series
+    }
+
+    /// The step data at instant k of a cycle of `steps` steps: its own, or
+    /// where it reaches only T/2, for k > steps/2 the mirror image
+    /// (reflection `r`, [`Dynamics::half_period_reflection`]) of that at
+    /// k − steps/2.
+    pub fn step_at(&self, k: usize, steps: usize, r: Option<&DofVec>) -> Option<StepAt<'_>> {
+        let half = steps / 2;
+        if self.local.len() == steps + 1 || k <= half {
+            let (local, jac) = (*self.local.get(k)?, self.matrices.get(k)?);
+            return Some(StepAt { local, jac, r: None });
+        }
+        let r = *r.filter(|_| steps.is_multiple_of(2) && self.local.len() == half + 1)?;
+        let (l, jac) = (self.local.get(k - half)?, self.matrices.get(k - half)?);
+        let local = Sens::from_fn(|i, j| r[i] * l[(i, j)] * r[j % NDOF]);
+        Some(StepAt { local, jac, r: Some(r) })
     }
 
     fn into_cycle(self, model: &Model) -> Cycle {

@@ -66,11 +66,13 @@
 //! minimum-norm step), so a u multiplier at 1 (resonance) leaves that
 //! direction where it is instead of a huge step; see docs/numerics.md.
 
+use std::sync::Arc;
+
 use nalgebra::{DMatrix, DVector};
 
 use super::anderson::Anderson;
-use super::cycle::{march, CycleError, Marched, Monodromy, Options, Sens, NX};
-use super::newmark::{Jacobian, Newmark};
+use super::cycle::{march, CycleError, Marched, Monodromy, Options, Steps, NX};
+use super::newmark::Newmark;
 pub use super::state::Scale;
 use super::state::State;
 use super::record::Stats;
@@ -188,7 +190,12 @@ pub enum PeriodicError {
 /// The converged cycle (started from the periodic state) and the counters.
 #[derive(Clone, Debug)]
 pub struct Periodic {
-    /// The final cycle, from `start`.
+    /// The final cycle, from `start`, with the step data ([`Marched::local`],
+    /// [`Marched::matrices`]) and monodromy of the last cycle marched with
+    /// tangents when that began within [`MIRROR_LIMIT`] of `start` (its
+    /// distance in [`Marched::mirror_offset`]; on the half-period map the
+    /// first half's step data, the second half's being their mirror images),
+    /// else without them.
     pub cycle: Marched,
     /// The orbit's monodromy matrix and how far (scaled ∞-norm) from
     /// `start` the cycle it was built on began: 0 when it is the final
@@ -223,13 +230,12 @@ struct Search<'a, M> {
     /// ([`Options::reference`]), the Anderson fallback's included (it keeps
     /// the last shooting cycle; only the starts depend on it).
     reference: Option<Marched>,
-    local: Vec<Sens>,
-    /// The step matrices of the last cycle marched with tangents (each
-    /// step's first Newton matrix in later cycles, [`Options::matrices`]).
-    matrices: Vec<Jacobian>,
-    /// The last monodromy, the scaled start it was built from and its
-    /// [`Marched::mirror_offset`].
-    exact: Option<(Monodromy, DVector<f64>, f64)>,
+    /// Those tangents (the step sensitivities) and the step matrices of
+    /// the same cycle (each step's first Newton matrix in later cycles,
+    /// [`Options::matrices`]).
+    steps: Arc<Steps>,
+    /// The last cycle marched with tangents.
+    exact: Option<Exact>,
     /// Whether the shooting (not the predictor or the fallback) is running.
     shooting: bool,
     /// The reflection signs r while the shooting runs on the half-period
@@ -253,6 +259,15 @@ enum Accuracy {
     /// Newmark's rule with this γ ([`PREDICTOR_GAMMAS`]) and this many
     /// steps ([`predictor_steps`], or the cycle's where those fail).
     Predict { gamma: f64, steps: usize },
+}
+
+/// The last cycle marched with tangents: its monodromy, the scaled start
+/// it was built from, its [`Marched::mirror_offset`] and its step data.
+struct Exact {
+    monodromy: Monodromy,
+    at: DVector<f64>,
+    mirror: f64,
+    steps: Arc<Steps>,
 }
 
 /// One evaluated cycle: start x, end g = Φ(x), mismatch ‖g − x‖∞.
@@ -306,8 +321,8 @@ impl<M: Dynamics> Search<'_, M> {
         let opts = Options {
             sensitivity,
             reference: self.reference.as_ref(),
-            local: &self.local,
-            matrices: &self.matrices,
+            local: &self.steps.local,
+            matrices: &self.steps.matrices,
             mirror: half.is_none().then_some(MIRROR_LIMIT),
         };
         let mut c = march(
@@ -336,14 +351,23 @@ impl<M: Dynamics> Search<'_, M> {
             None => c.end,
         };
         if let Some(m) = c.monodromy {
-            self.exact = Some((m, self.scale.pack(&w0, &wd0), c.mirror_offset));
+            // Moved out of the cycle: only the search's copy is read.
+            let steps = Arc::new(Steps {
+                local: std::mem::take(&mut c.local),
+                matrices: std::mem::take(&mut c.matrices),
+            });
+            if self.shooting {
+                self.steps = Arc::clone(&steps);
+            }
+            self.exact = Some(Exact {
+                monodromy: m,
+                at: self.scale.pack(&w0, &wd0),
+                mirror: c.mirror_offset,
+                steps,
+            });
         }
         if self.shooting {
             self.reference = Some(c.clone());
-            if sensitivity {
-                self.local.clone_from(&c.local);
-                self.matrices.clone_from(&c.matrices);
-            }
         }
         self.stats.cycles = cycle;
         let x = self.scale.pack(&w0, &wd0);
@@ -363,14 +387,23 @@ impl<M: Dynamics> Search<'_, M> {
     fn done(&mut self, e: Eval, solver: Acceleration) -> Periodic {
         let start = self.scale.unpack(&e.x);
         let distance = self.exact_distance(&e.x);
-        let monodromy = self
+        let exact = self
             .exact
             .take()
             .zip(distance)
-            .map(|((m, ..), d)| (m, d))
             .filter(|(_, d)| *d <= FLOQUET_OFFSET);
+        let mut cycle = e.cycle;
+        (cycle.local, cycle.matrices, cycle.monodromy) = (Vec::new(), Vec::new(), None);
+        let monodromy = exact.as_ref().map(|(x, d)| (x.monodromy, *d));
+        if let Some((x, d)) = exact.filter(|(_, d)| *d <= MIRROR_LIMIT) {
+            // The search's own reference goes first, so the step data is moved.
+            self.steps = Arc::default();
+            let steps = Arc::try_unwrap(x.steps).unwrap_or_else(|s| (*s).clone());
+            (cycle.local, cycle.matrices) = (steps.local, steps.matrices);
+            (cycle.monodromy, cycle.mirror_offset) = (Some(x.monodromy), d);
+        }
         Periodic {
-            cycle: e.cycle,
+            cycle,
             monodromy,
             start,
             solver,
@@ -383,7 +416,7 @@ impl<M: Dynamics> Search<'_, M> {
     fn exact_distance(&self, x: &DVector<f64>) -> Option<f64> {
         self.exact
             .as_ref()
-            .map(|(_, at, mirror)| (at - x).amax() + mirror)
+            .map(|x0| (&x0.at - x).amax() + x0.mirror)
     }
 
     /// Whether the last monodromy was built within [`FLOQUET_OFFSET`] of
@@ -547,8 +580,8 @@ impl<M: Dynamics> Search<'_, M> {
         let opts = Options {
             sensitivity: false,
             reference: Some(&e.cycle),
-            local: &self.local,
-            matrices: &self.matrices,
+            local: &self.steps.local,
+            matrices: &self.steps.matrices,
             mirror: None,
         };
         let cycle = self.stats.cycles + 1;
@@ -568,9 +601,9 @@ impl<M: Dynamics> Search<'_, M> {
         full.monodromy = None;
         full.local.clear();
         full.matrices.clear();
-        if let Some((m, _, mirror)) = self.exact.as_mut() {
-            *m = *m * *m;
-            *mirror += e.residual;
+        if let Some(x) = self.exact.as_mut() {
+            x.monodromy = x.monodromy * x.monodromy;
+            x.mirror += e.residual;
         }
         let g = self.scale.pack(&full.end.w, &full.end.wd);
         let residual = (&g - &e.x).amax();
@@ -610,8 +643,7 @@ impl<M: Dynamics> Search<'_, M> {
     /// attempt, or another map, starts afresh).
     fn forget(&mut self) {
         (self.reference, self.exact) = (None, None);
-        self.local.clear();
-        self.matrices.clear();
+        self.steps = Arc::default();
     }
 
     /// Predictor cycles with Newmark's γ (none on a warm start), then Newton
@@ -838,8 +870,7 @@ pub fn steady_state_from<M: Dynamics>(
         scale,
         stats: Stats::default(),
         reference: None,
-        local: Vec::new(),
-        matrices: Vec::new(),
+        steps: Arc::default(),
         exact: None,
         shooting: false,
         half: None,

@@ -118,8 +118,11 @@ pub struct SimResult {
     pub final_march: FinalMarch,
 }
 
-/// The final cycle's states (without its step sensitivities: ~70 kB at
-/// 400 steps). Not part of a result's value: equality and `Debug` ignore it.
+/// The final cycle's states (~70 kB at 400 steps), with the step data and
+/// monodromy the periodic search built at its start where it has them
+/// ([`crate::integrate::periodic::Periodic::cycle`]; ~250 kB more on the
+/// half-period map, twice that on the full cycle). Not part of a result's
+/// value: equality and `Debug` ignore it.
 #[derive(Clone, Default)]
 pub struct FinalMarch(pub Option<std::sync::Arc<crate::integrate::cycle::Marched>>);
 
@@ -491,9 +494,7 @@ fn search(
                 };
                 let series = p.cycle.series(model);
                 let mut r = reduce(series, p.stats, model.drive.frequency, status);
-                let mut cycle = p.cycle;
-                (cycle.local, cycle.matrices, cycle.monodromy) = (Vec::new(), Vec::new(), None);
-                r.final_march = FinalMarch(Some(std::sync::Arc::new(cycle)));
+                r.final_march = FinalMarch(Some(std::sync::Arc::new(p.cycle)));
                 r.stability = stability;
                 r.periodic_state = state;
                 return Ok(r);
