@@ -145,9 +145,11 @@ fn benchmark_gradient_matches_central_differences() {
 /// The default half-period search: the gradient reuses the search's step
 /// data of the first half cycle, the second half's seen through the
 /// reflection, and agrees with central differences as the full cycle's
-/// does; and with the gradient from a sensitivity cycle marched afresh
-/// from the periodic state (elasticities, relative to each quantity's
-/// largest; measured: 4.1e-10).
+/// does, and with the gradients from step data built afresh: along the
+/// kept states (`linearise`) and on a sensitivity cycle marched from the
+/// periodic state from the default Newton starts, whose states differ
+/// from the kept ones by the Newton tolerance (elasticities, relative to
+/// each quantity's largest; measured: 1.5e-10 and 7.2e-8).
 #[test]
 fn half_period_gradient_matches_central_differences() {
     let mut p = coarse(Params::hawkmoth_benchmark());
@@ -159,7 +161,9 @@ fn half_period_gradient_matches_central_differences() {
     let model = flapopt::physics::model::Model::new(&p).unwrap();
     let mut states = kept.clone();
     (states.local, states.matrices, states.monodromy) = (Vec::new(), Vec::new(), None);
-    let fresh = orbit_gradient(&model, 100, &r.periodic_state, Some(&states), &[]).unwrap();
+    let at = &r.periodic_state;
+    let linearised = orbit_gradient(&model, 100, at, Some(&states), &[]).unwrap();
+    let marched = orbit_gradient(&model, 100, at, None, &[]).unwrap();
     // Each quantity's derivatives in elasticity form, against the largest.
     let elastic = |g: &flapopt::Gradient| -> Vec<[f64; 7]> {
         let q = g.values.named();
@@ -169,16 +173,26 @@ fn half_period_gradient_matches_central_differences() {
             .map(|((_, d), x)| std::array::from_fn(|i| x * d.named()[i].1 / q[i].1))
             .collect()
     };
-    let (kept, fresh) = (elastic(&g), elastic(&fresh));
-    let mut apart = 0.0_f64;
-    for i in 0..7 {
-        let big = fresh.iter().map(|e| e[i].abs()).fold(0.0, f64::max);
-        for (a, b) in kept.iter().zip(&fresh) {
-            apart = apart.max((a[i] - b[i]).abs() / big);
-        }
+    let apart = |a: &[[f64; 7]], b: &[[f64; 7]]| {
+        (0..7)
+            .map(|i| {
+                let big = b.iter().map(|e| e[i].abs()).fold(0.0, f64::max);
+                a.iter()
+                    .zip(b)
+                    .map(|(a, b)| (a[i] - b[i]).abs() / big)
+                    .fold(0.0, f64::max)
+            })
+            .fold(0.0, f64::max)
+    };
+    let kept = elastic(&g);
+    for (name, other, most) in [
+        ("linearised", elastic(&linearised), 1.5e-9),
+        ("marched", elastic(&marched), 7e-7),
+    ] {
+        let d = apart(&kept, &other);
+        println!("half-period: kept and {name} step data {d:.1e} apart");
+        assert!(d <= most, "{name}: {d:e}");
     }
-    assert!(apart <= 4e-9, "{apart:e}");
-    println!("half-period: kept and fresh step data {apart:.1e} apart");
     let (n, worst) = check(&p);
     assert!(n >= 20, "{n} converged");
     println!("half-period: {n} pairs, worst {worst:.1e}");

@@ -16,8 +16,9 @@
 //! with the final cycle where its last tangent cycle began within
 //! [`MIRROR_LIMIT`] of the periodic state (on the half-period map the first
 //! half's, the second half's being R L (R ⊕ R) and R S R of the instant half
-//! a period earlier, [`Marched::step_at`]), else one marched afresh from
-//! the periodic state. G has three parts, none copied from the residual:
+//! a period earlier, [`Marched::step_at`]), else built along the final
+//! cycle's states ([`linearise`]). G has three parts, none copied from the
+//! residual:
 //!
 //! - the root springs' explicit dependence on k_α, k_φ and the driver angle
 //!   (amplitude), from [`Model::spring_force`] in dual numbers;
@@ -39,7 +40,7 @@ use nalgebra::{DMatrix, SMatrix};
 use serde::Serialize;
 
 use super::DesignVariable;
-use crate::integrate::cycle::{march, Marched, Options};
+use crate::integrate::cycle::{linearise, march, Marched, Options};
 use crate::integrate::dynamics::Dynamics;
 use crate::integrate::newmark::Newmark;
 use crate::integrate::periodic::{Scale, MIRROR_LIMIT, SINGULAR_CUTOFF};
@@ -169,9 +170,9 @@ pub fn simulate_with_gradient(
 /// `model` at `steps` steps per cycle). `reference`, the search's final
 /// cycle from `start`, is used as it is when it carries the step data and
 /// monodromy of the search (as [`simulate`] keeps them where its last
-/// tangent cycle began within [`MIRROR_LIMIT`] of `start`), else as the
-/// Newton start of each step of the sensitivity cycle marched from `start`
-/// (one Newton iteration a step instead of ~5).
+/// tangent cycle began within [`MIRROR_LIMIT`] of `start`), else with
+/// those built along its states ([`linearise`], no step solved again);
+/// without it, a sensitivity cycle is marched from `start`.
 pub fn orbit_gradient(
     model: &Model,
     steps: usize,
@@ -184,17 +185,21 @@ pub fn orbit_gradient(
     let (w0, wd0) = (DofVec::from(start.w), DofVec::from(start.wd));
     let mut stats = Stats::default();
     let r = model.half_period_reflection();
-    let exact = reference.filter(|c| {
-        c.states.len() == steps
-            && c.monodromy.is_some()
+    let kept = reference.filter(|c| c.states.len() == steps && c.start.w == w0);
+    let exact = kept.filter(|c| {
+        c.monodromy.is_some()
             && c.mirror_offset <= MIRROR_LIMIT
-            && c.start.w == w0
             && (0..=steps).all(|k| c.step_at(k, steps, r.as_ref()).is_some())
     });
     let marched;
-    let cycle = match exact {
-        Some(c) => c,
-        None => {
+    let cycle = match (exact, kept) {
+        (Some(c), _) => c,
+        (None, Some(c)) => {
+            marched = linearise(model, &nm, c, Some(MIRROR_LIMIT), &mut stats)
+                .map_err(|e| GradientError::Cycle { step: e.step })?;
+            &marched
+        }
+        (None, None) => {
             let opts = Options {
                 reference: reference.filter(|c| c.states.len() == steps),
                 mirror: Some(MIRROR_LIMIT),

@@ -383,10 +383,6 @@ pub fn march(
     stats: &mut Stats,
 ) -> Result<Marched, CycleError> {
     let err = |step| move |error| CycleError { step, error };
-    let singular = |step| CycleError {
-        step,
-        error: StepError::NonFinite { coordinate: None },
-    };
     let sensitivity = opts.sensitivity;
     let reference = opts.reference.filter(|r| r.states.len() == steps);
     let given = if opts.matrices.len() == steps + 1 {
@@ -409,29 +405,13 @@ pub fn march(
             stats,
         )
         .map_err(err(0))?;
-    // Only a cycle with sensitivities takes partial derivatives (and keeps
-    // its first half's for the mirror).
-    let mut partials = Partials::new(model, steps, opts.mirror.filter(|_| sensitivity));
-    let mut tan = sensitivity.then(|| Tangents::start(model));
-    let mut local = Vec::with_capacity(if sensitivity { steps + 1 } else { 0 });
-    let mut matrices = Vec::with_capacity(local.capacity());
-    // With sensitivities, S at the converged state of instant k from its
-    // partial derivatives: the tangent step, and the next step's first
-    // Newton matrix. The start's tangent is δX(0) itself (δw = δw_p).
+    // Only a cycle with sensitivities takes partial derivatives; S at each
+    // converged state is also the next step's first Newton matrix.
+    let mut tangents = sensitivity.then(|| Propagation::new(model, steps, opts.mirror));
     let mut propagate = |k: usize, st: &State, carry: &mut Carry, stats: &mut Stats| {
-        let Some(tg) = tan.as_mut() else {
-            return Ok(());
-        };
-        let (explicit, c) = if k == 0 {
-            ((tg.w, tg.wd), (0.0, 0.0))
-        } else {
-            (nm.predict(&tg.w, &tg.wd, &tg.wdd), nm.coefficients())
-        };
-        let t = partials.at(model, k, st, stats);
-        let jac = nm.matrix_of(model, &t, c, stats);
-        local.push(tg.advance(model, &t, &jac, explicit, c).ok_or(singular(k))?);
-        matrices.push(jac.clone());
-        carry.jac = Some(jac);
+        if let Some(p) = tangents.as_mut() {
+            carry.jac = Some(p.at(model, nm, k, st, stats)?);
+        }
         Ok(())
     };
     propagate(0, &first, &mut j0, stats)?;
@@ -473,13 +453,95 @@ pub fn march(
         states.push(st);
         s = st;
     }
-    Ok(Marched {
+    let mut cycle = Marched {
         start: first,
         end: s,
         states,
-        monodromy: tan.map(|t| t.monodromy()),
-        local,
-        matrices,
-        mirror_offset: partials.offset,
-    })
+        monodromy: None,
+        local: Vec::new(),
+        matrices: Vec::new(),
+        mirror_offset: 0.0,
+    };
+    if let Some(p) = tangents {
+        p.finish(&mut cycle);
+    }
+    Ok(cycle)
+}
+
+/// The step data and monodromy of an already marched cycle at its states
+/// as they are (no step solved again; partial derivatives mirrored as
+/// `mirror` says, [`Options::mirror`]): what [`march`] with sensitivities
+/// would have built along the same states.
+pub fn linearise(
+    model: &impl Dynamics,
+    nm: &Newmark,
+    cycle: &Marched,
+    mirror: Option<f64>,
+    stats: &mut Stats,
+) -> Result<Marched, CycleError> {
+    let mut p = Propagation::new(model, cycle.states.len(), mirror);
+    for (k, s) in std::iter::once(&cycle.start).chain(&cycle.states).enumerate() {
+        p.at(model, nm, k, s, stats)?;
+    }
+    let mut out = Marched {
+        local: Vec::new(),
+        matrices: Vec::new(),
+        ..cycle.clone()
+    };
+    p.finish(&mut out);
+    Ok(out)
+}
+
+/// The tangent propagation along a cycle's converged states.
+struct Propagation {
+    partials: Partials,
+    tangents: Tangents,
+    local: Vec<Sens>,
+    matrices: Vec<Jacobian>,
+}
+
+impl Propagation {
+    fn new(model: &impl Dynamics, steps: usize, mirror: Option<f64>) -> Propagation {
+        Propagation {
+            partials: Partials::new(model, steps, mirror),
+            tangents: Tangents::start(model),
+            local: Vec::with_capacity(steps + 1),
+            matrices: Vec::with_capacity(steps + 1),
+        }
+    }
+
+    /// S at the converged state of instant k from its partial derivatives,
+    /// and the tangent step with it. The start's tangent is δX(0) itself
+    /// (δw = δw_p).
+    fn at(
+        &mut self,
+        model: &impl Dynamics,
+        nm: &Newmark,
+        k: usize,
+        st: &State,
+        stats: &mut Stats,
+    ) -> Result<Jacobian, CycleError> {
+        let tg = &mut self.tangents;
+        let (explicit, c) = if k == 0 {
+            ((tg.w, tg.wd), (0.0, 0.0))
+        } else {
+            (nm.predict(&tg.w, &tg.wd, &tg.wdd), nm.coefficients())
+        };
+        let t = self.partials.at(model, k, st, stats);
+        let jac = nm.matrix_of(model, &t, c, stats);
+        let singular = CycleError {
+            step: k,
+            error: StepError::NonFinite { coordinate: None },
+        };
+        self.local.push(tg.advance(model, &t, &jac, explicit, c).ok_or(singular)?);
+        self.matrices.push(jac.clone());
+        Ok(jac)
+    }
+
+    /// The monodromy, step data and mirror offset, into `cycle`.
+    fn finish(self, cycle: &mut Marched) {
+        cycle.monodromy = Some(self.tangents.monodromy());
+        (cycle.local, cycle.matrices) = (self.local, self.matrices);
+        cycle.mirror_offset = self.partials.offset;
+    }
 }
