@@ -79,8 +79,9 @@ fn solvers(c: &mut Criterion) {
         });
     }
     // The same cold evaluation with the exact design gradient in all four
-    // variables (one more sensitivity cycle from the periodic state and two
-    // tangent passes, docs/numerics.md, *Design gradients*).
+    // variables (two tangent passes with the search's step data, or with
+    // those built along the final cycle, docs/numerics.md, *Design
+    // gradients*).
     let p = with(Acceleration::Shooting);
     g.bench_function("cold_shooting_with_gradient", |b| {
         b.iter(|| {
