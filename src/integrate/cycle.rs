@@ -37,6 +37,40 @@ use crate::physics::{dof, DofMat, DofVec, NDOF};
 
 pub use super::state::{Monodromy, Sens, NX};
 
+/// A cycle's step data ([`Marched::local`], [`Marched::matrices`]), held
+/// apart from its states while a search reuses them.
+#[derive(Clone, Debug, Default)]
+pub struct Steps {
+    pub local: Vec<Sens>,
+    pub matrices: Vec<Jacobian>,
+}
+
+/// The step data at one instant: L_k and S_k, or for a second-half instant
+/// of a symmetric orbit those of the instant half a period earlier seen
+/// through the reflection R (`r`): R L (R ⊕ R) and R S R (module docs).
+#[derive(Clone, Copy, Debug)]
+pub struct StepAt<'a> {
+    pub local: Sens,
+    jac: &'a Jacobian,
+    r: Option<DofVec>,
+}
+
+impl StepAt<'_> {
+    /// Solve S_k X = B.
+    pub fn solve_many<const C: usize>(
+        &self,
+        b: &nalgebra::SMatrix<f64, NDOF, C>,
+    ) -> Option<nalgebra::SMatrix<f64, NDOF, C>> {
+        let Some(r) = self.r else {
+            return self.jac.solve_many(b);
+        };
+        let flip = |m: &nalgebra::SMatrix<f64, NDOF, C>| {
+            nalgebra::SMatrix::<f64, NDOF, C>::from_fn(|i, j| r[i] * m[(i, j)])
+        };
+        self.jac.solve_many(&flip(b)).map(|x| flip(&x))
+    }
+}
+
 /// The end state of a cycle and its recorded histories.
 #[derive(Clone, Debug)]
 pub struct Cycle {
@@ -108,10 +142,12 @@ pub struct Marched {
     pub states: Vec<State>,
     pub monodromy: Option<Monodromy>,
     /// The step sensitivities L_k = ∂ẅ_k/∂(w_p, ẇ_p) = −S⁻¹ (∂f/∂w, ∂f/∂ẇ)
-    /// at t = 0, Δt, …, T (empty without sensitivities).
+    /// at t = 0, Δt, …, T (empty without sensitivities; for the periodic
+    /// search's final cycle on the half-period map, to T/2 only:
+    /// [`Marched::step_at`]).
     pub local: Vec<Sens>,
-    /// The step matrices S_k at t = 0, Δt, …, T, factorised (empty
-    /// without sensitivities; the tangent propagation builds them anyway).
+    /// The step matrices S_k at the same instants, factorised (the tangent
+    /// propagation builds them anyway).
     pub matrices: Vec<Jacobian>,
     /// The largest distance between a second-half state and the reflected
     /// first-half state whose partial derivatives it took ([`Options::mirror`];
@@ -127,6 +163,22 @@ impl Marched {
             series.push(model, s);
         }
         series
+    }
+
+    /// The step data at instant k of a cycle of `steps` steps: its own, or
+    /// where it reaches only T/2, for k > steps/2 the mirror image
+    /// (reflection `r`, [`Dynamics::half_period_reflection`]) of that at
+    /// k − steps/2.
+    pub fn step_at(&self, k: usize, steps: usize, r: Option<&DofVec>) -> Option<StepAt<'_>> {
+        let half = steps / 2;
+        if self.local.len() == steps + 1 || k <= half {
+            let (local, jac) = (*self.local.get(k)?, self.matrices.get(k)?);
+            return Some(StepAt { local, jac, r: None });
+        }
+        let r = *r.filter(|_| steps.is_multiple_of(2) && self.local.len() == half + 1)?;
+        let (l, jac) = (self.local.get(k - half)?, self.matrices.get(k - half)?);
+        let local = Sens::from_fn(|i, j| r[i] * l[(i, j)] * r[j % NDOF]);
+        Some(StepAt { local, jac, r: Some(r) })
     }
 
     fn into_cycle(self, model: &Model) -> Cycle {
@@ -331,10 +383,6 @@ pub fn march(
     stats: &mut Stats,
 ) -> Result<Marched, CycleError> {
     let err = |step| move |error| CycleError { step, error };
-    let singular = |step| CycleError {
-        step,
-        error: StepError::NonFinite { coordinate: None },
-    };
     let sensitivity = opts.sensitivity;
     let reference = opts.reference.filter(|r| r.states.len() == steps);
     let given = if opts.matrices.len() == steps + 1 {
@@ -357,29 +405,13 @@ pub fn march(
             stats,
         )
         .map_err(err(0))?;
-    // Only a cycle with sensitivities takes partial derivatives (and keeps
-    // its first half's for the mirror).
-    let mut partials = Partials::new(model, steps, opts.mirror.filter(|_| sensitivity));
-    let mut tan = sensitivity.then(|| Tangents::start(model));
-    let mut local = Vec::with_capacity(if sensitivity { steps + 1 } else { 0 });
-    let mut matrices = Vec::with_capacity(local.capacity());
-    // With sensitivities, S at the converged state of instant k from its
-    // partial derivatives: the tangent step, and the next step's first
-    // Newton matrix. The start's tangent is δX(0) itself (δw = δw_p).
+    // Only a cycle with sensitivities takes partial derivatives; S at each
+    // converged state is also the next step's first Newton matrix.
+    let mut tangents = sensitivity.then(|| Propagation::new(model, steps, opts.mirror));
     let mut propagate = |k: usize, st: &State, carry: &mut Carry, stats: &mut Stats| {
-        let Some(tg) = tan.as_mut() else {
-            return Ok(());
-        };
-        let (explicit, c) = if k == 0 {
-            ((tg.w, tg.wd), (0.0, 0.0))
-        } else {
-            (nm.predict(&tg.w, &tg.wd, &tg.wdd), nm.coefficients())
-        };
-        let t = partials.at(model, k, st, stats);
-        let jac = nm.matrix_of(model, &t, c, stats);
-        local.push(tg.advance(model, &t, &jac, explicit, c).ok_or(singular(k))?);
-        matrices.push(jac.clone());
-        carry.jac = Some(jac);
+        if let Some(p) = tangents.as_mut() {
+            carry.jac = Some(p.at(model, nm, k, st, stats)?);
+        }
         Ok(())
     };
     propagate(0, &first, &mut j0, stats)?;
@@ -421,13 +453,95 @@ pub fn march(
         states.push(st);
         s = st;
     }
-    Ok(Marched {
+    let mut cycle = Marched {
         start: first,
         end: s,
         states,
-        monodromy: tan.map(|t| t.monodromy()),
-        local,
-        matrices,
-        mirror_offset: partials.offset,
-    })
+        monodromy: None,
+        local: Vec::new(),
+        matrices: Vec::new(),
+        mirror_offset: 0.0,
+    };
+    if let Some(p) = tangents {
+        p.finish(&mut cycle);
+    }
+    Ok(cycle)
+}
+
+/// The step data and monodromy of an already marched cycle at its states
+/// as they are (no step solved again; partial derivatives mirrored as
+/// `mirror` says, [`Options::mirror`]): what [`march`] with sensitivities
+/// would have built along the same states.
+pub fn linearise(
+    model: &impl Dynamics,
+    nm: &Newmark,
+    cycle: &Marched,
+    mirror: Option<f64>,
+    stats: &mut Stats,
+) -> Result<Marched, CycleError> {
+    let mut p = Propagation::new(model, cycle.states.len(), mirror);
+    for (k, s) in std::iter::once(&cycle.start).chain(&cycle.states).enumerate() {
+        p.at(model, nm, k, s, stats)?;
+    }
+    let mut out = Marched {
+        local: Vec::new(),
+        matrices: Vec::new(),
+        ..cycle.clone()
+    };
+    p.finish(&mut out);
+    Ok(out)
+}
+
+/// The tangent propagation along a cycle's converged states.
+struct Propagation {
+    partials: Partials,
+    tangents: Tangents,
+    local: Vec<Sens>,
+    matrices: Vec<Jacobian>,
+}
+
+impl Propagation {
+    fn new(model: &impl Dynamics, steps: usize, mirror: Option<f64>) -> Propagation {
+        Propagation {
+            partials: Partials::new(model, steps, mirror),
+            tangents: Tangents::start(model),
+            local: Vec::with_capacity(steps + 1),
+            matrices: Vec::with_capacity(steps + 1),
+        }
+    }
+
+    /// S at the converged state of instant k from its partial derivatives,
+    /// and the tangent step with it. The start's tangent is δX(0) itself
+    /// (δw = δw_p).
+    fn at(
+        &mut self,
+        model: &impl Dynamics,
+        nm: &Newmark,
+        k: usize,
+        st: &State,
+        stats: &mut Stats,
+    ) -> Result<Jacobian, CycleError> {
+        let tg = &mut self.tangents;
+        let (explicit, c) = if k == 0 {
+            ((tg.w, tg.wd), (0.0, 0.0))
+        } else {
+            (nm.predict(&tg.w, &tg.wd, &tg.wdd), nm.coefficients())
+        };
+        let t = self.partials.at(model, k, st, stats);
+        let jac = nm.matrix_of(model, &t, c, stats);
+        let singular = CycleError {
+            step: k,
+            error: StepError::NonFinite { coordinate: None },
+        };
+        self.local.push(tg.advance(model, &t, &jac, explicit, c).ok_or(singular)?);
+        self.matrices.push(jac.clone());
+        Ok(jac)
+    }
+
+    /// The monodromy, step data and mirror offset, into `cycle`.
+    fn finish(self, cycle: &mut Marched) {
+        cycle.monodromy = Some(self.tangents.monodromy());
+        (cycle.local, cycle.matrices) = (self.local, self.matrices);
+        cycle.mirror_offset = self.partials.offset;
+    }
 }
