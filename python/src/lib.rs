@@ -322,12 +322,15 @@ impl Problem {
             (0..nx * ny)
                 .into_par_iter()
                 .with_max_len(1)
-                .map(|i| -> Result<SimResult, String> {
+                .map(|i| -> Result<Vec<f64>, String> {
                     if stop.load(Ordering::SeqCst) {
                         return Err("interrupted".into());
                     }
                     let params = self.at(&coordinates(i)).map_err(|e| e.to_string())?;
-                    flapopt::simulate(&params).map_err(|e| e.to_string())
+                    // Only the columns are kept, not the result (its final
+                    // cycle and step data are ~0.3 MB a point).
+                    let r = flapopt::simulate(&params).map_err(|e| e.to_string())?;
+                    Ok(SWEPT.iter().map(|(_, get)| get(&r)).collect())
                 })
                 .collect::<Vec<_>>()
         });
@@ -339,10 +342,10 @@ impl Problem {
             let column: Vec<f64> = (0..nx * ny).map(|i| coordinates(i)[k].1).collect();
             out.set_item(&axis.name, column.into_pyarray(py))?;
         }
-        for (name, get) in SWEPT {
+        for (k, (name, _)) in SWEPT.iter().enumerate() {
             let column: Vec<f64> = points
                 .iter()
-                .map(|p| p.as_ref().map_or(f64::NAN, get))
+                .map(|p| p.as_ref().map_or(f64::NAN, |row| row[k]))
                 .collect();
             out.set_item(name, column.into_pyarray(py))?;
         }

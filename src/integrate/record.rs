@@ -41,11 +41,14 @@ pub struct Stats {
 pub struct RefinementWork {
     /// Solves at finer steps started (each from the last one's orbit).
     pub solves: usize,
-    /// Cycles, Newmark steps, Newton iterations and exact Jacobians of the
-    /// solves that converged (a failed one ends the refinement).
+    /// Cycles of the solves that converged (a failed one ends the
+    /// refinement; so for the counters below).
     pub cycles: usize,
+    /// Newmark steps.
     pub steps: usize,
+    /// Newton iterations over all steps.
     pub newton_iterations: usize,
+    /// Exact Jacobians of the residual.
     pub jacobians: usize,
 }
 
