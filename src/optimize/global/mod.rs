@@ -1,6 +1,6 @@
 //! A global method (method `global`): local solve, space-filling design,
-//! RBF-guided exploration, and trust-region polishing of every promising
-//! basin.
+//! RBF-guided exploration, and polishing of every promising basin (by the
+//! gradient method where the problem gives gradients).
 //!
 //! maximise f(x) s.t. gᵢ(x) ≥ 0, l ≤ x ≤ u, in unit coordinates
 //! u = (x − l)/(u − l). With budget B:
@@ -47,22 +47,34 @@
 //!    maximum lies in another basin), and within `COMPETITIVE` (relative) of
 //!    the best feasible objective or, if feasible, at least `FAR_SEED` from
 //!    every local solve's end and every earlier seed (an unexplored region:
-//!    its own objective says little about the basin's best). The
-//!    trust-region surrogate polishes the best of them, restricted to the
-//!    sub-box of half-width `POLISH_BOX` around it (so it stays in its
-//!    basin), for at most `polish_evaluations` = 6n
-//!    evaluations per leg and `POLISH_LEGS` legs' worth in all (never into
-//!    the final refinement's share); a leg stops
-//!    as soon as its iterate reaches a face of the sub-box that is not a
-//!    face of the box (the basin goes on), the sub-box moves there and the
-//!    solve goes on (at most `MAX_LEGS` legs), from the points already
-//!    evaluated: a leg (and step 5) skips the trust region's initial design
-//!    when 2n+1 successful points lie within 2Δ₀ of its start. Each leg's
-//!    end point is marked: they are the run's alternatives.
+//!    its own objective says little about the basin's best). A polish uses
+//!    at most `POLISH_LEGS`·`polish_evaluations` = 18n evaluations (never
+//!    into the final refinement's share); its end is marked: the ends are
+//!    the run's alternatives. What polishes ([`Polisher`]):
+//!    - when the problem gives gradients, the gradient method
+//!      ([`sqp::solve`]) on the whole box from the seed, with B₀ the
+//!      Lagrangian Hessian from differences of the exact gradients
+//!      (n evaluations; a BFGS start B = I sends the first step to the
+//!      step bound and the line search spends the next evaluations coming
+//!      back) and a first step bound of `POLISH_BOX` (so the first steps
+//!      stay in the seed's basin; full steps widen it, so the solve follows
+//!      a ridge to its end);
+//!    - otherwise the trust-region surrogate, restricted to the sub-box of
+//!      half-width `POLISH_BOX` around the seed (so it stays in its basin),
+//!      for at most `polish_evaluations` = 6n evaluations per leg; a leg
+//!      stops as soon as its iterate reaches a face of the sub-box that is
+//!      not a face of the box (the basin goes on), the sub-box moves there
+//!      and the solve goes on (at most `MAX_LEGS` legs), from the points
+//!      already evaluated: a leg (and step 5) skips the trust region's
+//!      initial design when 2n+1 successful points lie within 2Δ₀ of its
+//!      start.
 //!
-//! 5. **Final refinement.** The last ⌊B·`FINAL_SHARE`⌋ evaluations go to
-//!    the trust region on the whole box from the best point (Δ₀ = 0.05 of
-//!    the box), which also continues a local solve cut short by its cap.
+//! 5. **Final refinement.** The last ⌊B·`FINAL_SHARE`⌋ evaluations polish
+//!    the best point: with gradients as in step 4 (the run ends
+//!    `converged` when the gradient method passes its KKT test before the
+//!    budget is spent), otherwise the trust region on the whole box from
+//!    the best point (Δ₀ = 0.05 of the box), which also continues a local
+//!    solve cut short by its cap.
 //!
 //! Steps 3–4 repeat until B − ⌊B·`FINAL_SHARE`⌋ evaluations are used.
 //! Every random choice comes from `StdRng::seed_from_u64(seed)` and batches
@@ -80,6 +92,7 @@ use rand::{Rng, SeedableRng};
 use super::runner::{Record, Runner, Solver};
 use super::select::argmin;
 use super::settings::{Bounds, OptError, StopReason};
+use super::sqp;
 use super::surrogate::{best_in, on_inner_face, SurrogateSolver};
 use rbf::Rbf;
 
@@ -150,44 +163,91 @@ impl Solver for GlobalSolver {
         if runner.exhausted() {
             return Ok(StopReason::Budget);
         }
+        let polisher = Polisher::for_run(runner, &bounds);
         // 2. Space-filling design.
         let known = unit_points(runner, &bounds);
         let design = maximin_lhs(3 * n + 2, n, &known, &mut rng);
         let xs: Vec<Vec<f64>> = design.iter().map(|u| bounds.at_unit(u)).collect();
         runner.evaluate_batch(&xs);
-        // 3–4. Explore, polish, repeat; keep the last share for step 5.
-        let final_from = budget - ((budget as f64) * FINAL_SHARE) as usize;
+        // 3–4. Explore, polish, repeat; keep the last share for step 5,
+        // and explore on with whatever a converged step 5 leaves.
+        let mut final_from = budget - ((budget as f64) * FINAL_SHARE) as usize;
         let mut round = 0;
-        while !runner.exhausted() && runner.used() < final_from {
-            let batch = infill_batch(runner, &bounds, &mut rng);
-            if batch.is_empty() {
-                return Ok(StopReason::Stalled);
-            }
-            let xs: Vec<Vec<f64>> = batch.iter().map(|u| bounds.at_unit(u)).collect();
-            runner.evaluate_batch(&xs);
-            round += 1;
-            if round % ROUNDS_PER_POLISH == 0 && !runner.exhausted() {
-                let marked = runner.local_optima();
-                if let Some(seed) = runner.with_history(|h| seed(h, &bounds, &marked, &tried)) {
-                    let from = runner.used();
-                    polish(runner, &bounds, &seed, final_from)?;
-                    tried.local.push(from..runner.used());
-                    tried.seeds.push(bounds.to_unit(&seed));
+        // Ends of polishes that converged: the best among them needs no
+        // second polish.
+        let mut converged = Vec::new();
+        loop {
+            while !runner.exhausted() && runner.used() < final_from {
+                let batch = infill_batch(runner, &bounds, &mut rng);
+                if batch.is_empty() {
+                    return Ok(StopReason::Stalled);
+                }
+                let xs: Vec<Vec<f64>> = batch.iter().map(|u| bounds.at_unit(u)).collect();
+                runner.evaluate_batch(&xs);
+                round += 1;
+                if round % ROUNDS_PER_POLISH == 0 && !runner.exhausted() {
+                    let marked = runner.local_optima();
+                    if let Some(seed) = runner.with_history(|h| seed(h, &bounds, &marked, &tried)) {
+                        let from = runner.used();
+                        let leg = polish_evaluations(n);
+                        let until = (from + POLISH_LEGS * leg).min(final_from);
+                        if let (StopReason::Converged | StopReason::Tolerance, Some(end)) =
+                            polish(runner, &bounds, &seed, until, polisher)?
+                        {
+                            converged.push(end);
+                        }
+                        tried.local.push(from..runner.used());
+                        tried.seeds.push(bounds.to_unit(&seed));
+                    }
                 }
             }
+            if runner.exhausted() {
+                return Ok(StopReason::Budget);
+            }
+            // 5. Refine the best point with what is left.
+            let Some(best) = runner.with_history(|h| best_in(h, &bounds)) else {
+                return Ok(StopReason::Budget);
+            };
+            let x = runner.record(best).x;
+            let stop = match polisher {
+                Polisher::TrustRegion => {
+                    return SurrogateSolver {
+                        start: Some(x),
+                        initial_radius: Some(0.05 * bounds.min_range()),
+                        reuse: true,
+                        ..SurrogateSolver::default()
+                    }
+                    .run(runner)
+                }
+                Polisher::Gradient if converged.contains(&best) => StopReason::Converged,
+                Polisher::Gradient => polish(runner, &bounds, &x, budget, polisher)?.0,
+            };
+            let done = matches!(stop, StopReason::Converged | StopReason::Tolerance);
+            if runner.exhausted() || !done || final_from == budget {
+                return Ok(stop);
+            }
+            final_from = budget;
         }
-        // 5. Refine the best point on the whole box with what is left.
-        let best = runner.with_history(|h| best_in(h, &bounds));
-        let Some(best) = best else {
-            return Ok(StopReason::Budget);
-        };
-        SurrogateSolver {
-            start: Some(runner.record(best).x),
-            initial_radius: Some(0.05 * bounds.min_range()),
-            reuse: true,
-            ..SurrogateSolver::default()
+    }
+}
+
+/// What polishes a basin: the gradient method ([`sqp::solve`]) when the
+/// problem differentiates its objective, else the trust-region surrogate.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Polisher {
+    Gradient,
+    TrustRegion,
+}
+
+impl Polisher {
+    /// The gradient method when the problem gives a gradient at the best
+    /// successful point so far.
+    fn for_run(runner: &Runner<'_>, bounds: &Bounds) -> Polisher {
+        let best = runner.with_history(|h| best_in(h, bounds));
+        match best.and_then(|i| runner.gradient(i)) {
+            Some(Ok(_)) => Polisher::Gradient,
+            _ => Polisher::TrustRegion,
         }
-        .run(runner)
     }
 }
 
@@ -196,31 +256,59 @@ fn polish_evaluations(n: usize) -> usize {
     6 * n
 }
 
-/// Runs the trust region in the sub-box around `x` (problem coordinates),
-/// at most `polish_evaluations` per leg and `POLISH_LEGS` legs' worth in
-/// all, and never beyond evaluation `until` (the final refinement's
-/// share). A leg ends early once its iterate reaches a face of the sub-box
-/// that is not a face of the box (the basin goes on beyond it); the next
-/// leg re-centres the sub-box there and starts from the points already
-/// evaluated (no new initial design when enough lie near).
-fn polish(runner: &Runner<'_>, bounds: &Bounds, x: &[f64], until: usize) -> Result<(), OptError> {
+/// Polishes the basin of `x` (problem coordinates), never beyond
+/// evaluation `until`; the end is marked as a local optimum. Returns why
+/// the (last) local solve stopped and, for the gradient method, the
+/// history index of its end.
+///
+/// - [`Polisher::Gradient`]: one SQP solve on the whole box from `x`, its
+///   step bound at first `POLISH_BOX` (so its first steps stay in the
+///   basin; full steps widen it and the solve follows a ridge to its end).
+/// - [`Polisher::TrustRegion`]: the surrogate in the sub-box of
+///   half-width `POLISH_BOX` around `x`, legs of at most
+///   `polish_evaluations` each. A leg ends early once its iterate reaches
+///   a face of the sub-box that is not a face of the box (the basin goes
+///   on beyond it); the next leg re-centres the sub-box there and starts
+///   from the points already evaluated (no new initial design when enough
+///   lie near).
+fn polish(
+    runner: &Runner<'_>,
+    bounds: &Bounds,
+    x: &[f64],
+    until: usize,
+    polisher: Polisher,
+) -> Result<(StopReason, Option<usize>), OptError> {
+    if polisher == Polisher::Gradient {
+        let how = sqp::Local {
+            tol: runner.settings().tol,
+            until,
+            bound: POLISH_BOX,
+            curvature: true,
+        };
+        let (stop, end) = sqp::solve(runner, bounds, x, how);
+        if let Some(i) = end {
+            runner.mark_local_optimum(i);
+        }
+        return Ok((stop, end));
+    }
     let mut x = x.to_vec();
     let leg = polish_evaluations(bounds.dim());
-    let total = (runner.used() + POLISH_LEGS * leg).min(until);
+    let mut stop = StopReason::Budget;
     for _ in 0..MAX_LEGS {
-        if runner.used() >= total {
+        if runner.used() >= until {
             break;
         }
         let region = bounds.around(&x, POLISH_BOX);
-        SurrogateSolver {
+        let leg_stop = SurrogateSolver {
             start: Some(x.clone()),
             initial_radius: Some(0.25 * region.min_range()),
             region: Some(region.clone()),
-            max_used: Some(total.min(runner.used() + leg)),
+            max_used: Some(until.min(runner.used() + leg)),
             reuse: true,
             face_stop: Some(bounds.clone()),
         }
         .run(runner)?;
+        stop = leg_stop;
         let Some(end) = runner.with_history(|h| best_in(h, &region)) else {
             break;
         };
@@ -230,7 +318,7 @@ fn polish(runner: &Runner<'_>, bounds: &Bounds, x: &[f64], until: usize) -> Resu
         }
         x = end;
     }
-    Ok(())
+    Ok((stop, None))
 }
 
 /// Unit coordinates of every evaluated point.

@@ -37,6 +37,12 @@ impl Bfgs {
         }
     }
 
+    /// B = `b` (symmetric positive definite), taken as it is: the first
+    /// update does not rescale it.
+    pub fn from(b: DMatrix<f64>) -> Bfgs {
+        Bfgs { b, updated: true }
+    }
+
     /// Back to B = I (after a step the line search could not accept).
     pub fn reset(&mut self) {
         *self = Bfgs::new(self.b.nrows());

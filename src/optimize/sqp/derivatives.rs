@@ -13,7 +13,7 @@
 //! apart, where the verdict is re-solved at other step counts: its
 //! difference quotients would throttle every step).
 
-use nalgebra::DVector;
+use nalgebra::{DMatrix, DVector};
 
 use super::super::runner::Runner;
 use super::super::settings::Bounds;
@@ -141,4 +141,80 @@ fn differences(runner: &Runner<'_>, bounds: &Bounds, p: &mut Point, missing: &Mi
         }
     }
     Some(())
+}
+
+/// The step (unit box) of the gradient differences of [`hessians`].
+pub const HESSIAN_STEP: f64 = 1e-3;
+
+/// Second derivatives at `p` by forward differences of the problem's own
+/// gradients, step [`HESSIAN_STEP`] (backward at the upper bound), one
+/// parallel batch of n evaluations through the runner: the Hessian of F
+/// and of every gᵢ the problem differentiates (zero for the others).
+/// `None` when the problem gives no gradient, a shifted point fails or the
+/// budget runs out.
+pub fn hessians(
+    runner: &Runner<'_>,
+    bounds: &Bounds,
+    p: &Point,
+) -> Option<(DMatrix<f64>, Vec<DMatrix<f64>>)> {
+    let (n, m) = (p.u.len(), p.g.len());
+    let width: Vec<f64> = (0..n).map(|j| bounds.upper[j] - bounds.lower[j]).collect();
+    let scaled = |row: &[f64]| DVector::from_iterator(n, row.iter().zip(&width).map(|(d, w)| d * w));
+    let shifted: Vec<Vec<f64>> = (0..n)
+        .map(|j| {
+            let mut v = p.u.clone();
+            v[j] += if p.u[j] + HESSIAN_STEP > 1.0 { -HESSIAN_STEP } else { HESSIAN_STEP };
+            bounds.at_unit(v.as_slice())
+        })
+        .collect();
+    let found = runner.evaluate_batch(&shifted);
+    let mut hf = DMatrix::zeros(n, n);
+    let mut hg = vec![DMatrix::zeros(n, n); m];
+    for (j, slot) in found.iter().enumerate() {
+        let i = (*slot)?;
+        let h = bounds.to_unit(&runner.record(i).x)[j] - p.u[j];
+        let gr = runner.gradient(i)?.ok()?;
+        if h == 0.0 {
+            return None;
+        }
+        hf.set_column(j, &((-scaled(&gr.objective) - &p.df) / h));
+        for ((row, out), base) in gr.constraints.iter().zip(&mut hg).zip(&p.dg) {
+            if let Some(r) = row {
+                out.set_column(j, &((scaled(r) - base) / h));
+            }
+        }
+    }
+    let sym = |a: DMatrix<f64>| 0.5 * (&a + a.transpose());
+    Some((sym(hf), hg.into_iter().map(sym).collect()))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::optimize::settings::Settings;
+    use crate::optimize::test_problems::analytic;
+
+    /// HS18 (f = x₁²/100 + x₂², g₁ = x₁x₂ − 25, g₂ = x₁² + x₂² − 25) has
+    /// constant Hessians, so differences of its exact gradients give them
+    /// to rounding: in the unit box of [2, 50] × [0, 50],
+    /// ∂²/∂uᵢ∂uⱼ = wᵢwⱼ ∂²/∂xᵢ∂xⱼ with w = (48, 50), and H_F = diag(0.02, 2)
+    /// (F = f), H_g₁ = [[0, 1], [1, 0]], H_g₂ = diag(2, 2).
+    #[test]
+    fn gradient_differences_give_the_hessians_of_a_quadratic() {
+        let p = &analytic()[0];
+        let runner = Runner::new(p, &Settings::default()).expect("valid");
+        let i = runner.evaluate(&[10.0, 5.0]).expect("budget");
+        let bounds = runner.bounds().clone();
+        let x = point(&runner, &bounds, i).expect("a point");
+        let (hf, hg) = hessians(&runner, &bounds, &x).expect("hessians");
+        let w = [48.0, 50.0];
+        let f = DMatrix::from_row_slice(2, 2, &[0.02 * w[0] * w[0], 0.0, 0.0, 2.0 * w[1] * w[1]]);
+        let g = DMatrix::from_row_slice(2, 2, &[0.0, w[0] * w[1], w[0] * w[1], 0.0]);
+        // Measured: agreement to ~1e-12 of the largest entry.
+        assert!((&hf - &f).amax() <= 1e-8 * f.amax(), "{hf} vs {f}");
+        assert!((&hg[0] - &g).amax() <= 1e-8 * g.amax(), "{} vs {g}", hg[0]);
+        let g2 = DMatrix::from_row_slice(2, 2, &[2.0 * w[0] * w[0], 0.0, 0.0, 2.0 * w[1] * w[1]]);
+        assert!((&hg[1] - &g2).amax() <= 1e-8 * g2.amax(), "{} vs {g2}", hg[1]);
+        assert_eq!(runner.used(), 3, "one evaluation per variable");
+    }
 }

@@ -12,13 +12,16 @@
 //!    minimise ½ dᵀBd + ∇Fᵀd  s.t.  gᵢ + ∇gᵢᵀd ≥ 0,  −u ≤ d ≤ 1 − u,  |dⱼ| ≤ Δ,
 //!
 //!    with B the damped-BFGS approximation of the Lagrangian's Hessian
-//!    ([`bfgs`]), solved by Clarabel through the surrogate method's
-//!    [`Subproblem`] (its trust region set wider than the box, so inactive;
-//!    when the linearised constraints have no solution in the box, its
-//!    restoration step minimises their l1 violation first). The QP's duals
-//!    are the multipliers λ ≥ 0. The step bound Δ starts at 1, doubles
-//!    (up to 1) after a full step and is max(2α‖d‖∞, [`MIN_BOUND`]) after
-//!    a step the line search shortened to α.
+//!    ([`bfgs`]) from B₀ = I or, when the caller asks ([`Local`]; the
+//!    global method's polish does), from the Lagrangian Hessian of
+//!    differences of the exact gradients ([`initial_hessian`]), solved by
+//!    Clarabel through the surrogate method's [`Subproblem`] (its trust
+//!    region set wider than the box, so inactive; when the linearised
+//!    constraints have no solution in the box, its restoration step
+//!    minimises their l1 violation first). The QP's duals are the
+//!    multipliers λ ≥ 0. The step bound Δ starts at 1 (or the caller's),
+//!    doubles (up to 1) after a full step and is max(2α‖d‖∞,
+//!    [`MIN_BOUND`]) after a step the line search shortened to α.
 //! 2. **KKT test.** With those λ, the residuals of [`Kkt`] (stationarity
 //!    of the Lagrangian projected on the active bounds, complementarity,
 //!    feasibility) are filed with the runner; the run has `Converged` when
@@ -49,7 +52,7 @@
 pub mod bfgs;
 pub mod derivatives;
 
-use nalgebra::DVector;
+use nalgebra::{DMatrix, DVector};
 
 use super::kkt::Kkt;
 use super::runner::{Runner, Solver};
@@ -81,7 +84,13 @@ impl Solver for SqpSolver {
         let bounds = runner.bounds().clone();
         let start = runner.settings().start_point(&bounds);
         let tol = runner.settings().tol;
-        let (stop, last) = solve(runner, &bounds, &start, tol);
+        let how = Local {
+            tol,
+            until: runner.budget(),
+            bound: 1.0,
+            curvature: false,
+        };
+        let (stop, last) = solve(runner, &bounds, &start, how);
         if let Some(i) = last {
             runner.mark_local_optimum(i);
         }
@@ -89,15 +98,35 @@ impl Solver for SqpSolver {
     }
 }
 
+/// How one SQP solve runs.
+#[derive(Clone, Copy, Debug)]
+pub struct Local {
+    /// The KKT residual that passes and the shortest step (unit box).
+    pub tol: f64,
+    /// No new iteration once the run has used this many evaluations.
+    pub until: usize,
+    /// The first step bound Δ (∞-norm, unit box of the region).
+    pub bound: f64,
+    /// Start from the Lagrangian Hessian of [`derivatives::hessians`]
+    /// (n more evaluations, see [`initial_hessian`]) instead of B = I.
+    pub curvature: bool,
+}
+
 /// One SQP solve inside `region` (the run's box, or a sub-box of it) from
-/// `start`; returns why it stopped and the history index of its final
-/// iterate.
+/// `start`, as `how` says; returns why it stopped and the history index of
+/// its final iterate.
 pub fn solve(
     runner: &Runner<'_>,
     region: &Bounds,
     start: &[f64],
-    tol: f64,
+    how: Local,
 ) -> (StopReason, Option<usize>) {
+    let Local {
+        tol,
+        until,
+        bound,
+        curvature,
+    } = how;
     let Some(mut x) = start_point(runner, region, start) else {
         let stop = if runner.exhausted() {
             StopReason::Budget
@@ -107,12 +136,15 @@ pub fn solve(
         return (stop, None);
     };
     let n = x.u.len();
-    let mut bfgs = Bfgs::new(n);
+    let mut bfgs = match curvature {
+        true => initial_hessian(runner, region, &x).map_or(Bfgs::new(n), Bfgs::from),
+        false => Bfgs::new(n),
+    };
     let mut rho = 0.0_f64;
     let mut fresh = true;
-    let mut bound = 1.0_f64;
+    let mut bound = bound.clamp(MIN_BOUND, 1.0);
     loop {
-        if runner.exhausted() {
+        if runner.exhausted() || runner.used() >= until {
             return (StopReason::Budget, Some(x.index));
         }
         let Some((d, lambda)) = qp(&x, &bfgs, bound) else {
@@ -183,6 +215,41 @@ pub fn solve(
         fresh = false;
         x = next;
     }
+}
+
+/// Smallest eigenvalue of [`initial_hessian`], relative to its largest.
+const EIGEN_FLOOR: f64 = 1e-3;
+
+/// B₀ = H_F − Σ λᵢ H_gᵢ at `x` from [`derivatives::hessians`], with λ the
+/// least-squares multipliers of the constraints that hold within
+/// [`derivatives::MARGIN`] (∇F ≈ Σ λᵢ∇gᵢ, negative ones dropped), its
+/// eigenvalues raised to [`EIGEN_FLOOR`] of the largest so that B₀ is
+/// positive definite (the constraints bound the steps along directions of
+/// negative curvature). `None` when the differences cannot be formed or
+/// B₀ has no positive eigenvalue.
+pub fn initial_hessian(runner: &Runner<'_>, region: &Bounds, x: &Point) -> Option<DMatrix<f64>> {
+    let (hf, hg) = derivatives::hessians(runner, region, x)?;
+    let near: Vec<usize> = (0..x.g.len())
+        .filter(|&i| x.g[i] < derivatives::MARGIN && x.dg[i].amax() > 0.0)
+        .collect();
+    let mut b = hf;
+    if !near.is_empty() {
+        let n = x.u.len();
+        let a = DMatrix::from_fn(n, near.len(), |j, c| x.dg[near[c]][j]);
+        let lambda = a.pseudo_inverse(1e-12).ok()? * &x.df;
+        for (c, &i) in near.iter().enumerate() {
+            b -= lambda[c].max(0.0) * &hg[i];
+        }
+    }
+    let eig = crate::linalg::symmetric_eigen(&(0.5 * (&b + b.transpose())))?;
+    let top = eig.eigenvalues.max();
+    if !(top > 0.0 && top.is_finite()) {
+        return None;
+    }
+    let floored = eig.eigenvalues.map(|v| v.max(EIGEN_FLOOR * top));
+    let v = &eig.eigenvectors;
+    let out = v * DMatrix::from_diagonal(&floored) * v.transpose();
+    Some(0.5 * (&out + out.transpose()))
 }
 
 /// The start point, or the first successful one of its halvings toward the
