@@ -206,3 +206,38 @@ fn same_seed_same_run_on_any_thread_count() {
     assert_eq!(a.history, b.history);
     assert_eq!(a.alternatives, b.alternatives);
 }
+
+/// The benchmark at its own (default) numerics with half the file's
+/// budget: the global method polishes with the gradient method (the wing
+/// design gives exact gradients), so 50 evaluations reach the optimum of
+/// the basin the local solve enters (PL 0.22559 at 43.1°; the best known
+/// design, PL 0.22613 at 51.5°, lies in the next basin). Measured
+/// (docs/optimizers.md, `flapopt optimize --budget 50 --seeds 3`): PL
+/// 0.225588 for each of seeds 1–3 (43.1°, k_α 3.80e-4, k_φ 5.76e-3).
+/// At least 2 of 3 seeds must reach PL ≥ 0.2250 within 50 evaluations;
+/// which seed misses is the optimizer's path and is not asserted.
+#[test]
+#[ignore = "slow (3 optimisations at default numerics); .ci/run runs it"]
+fn benchmark_reaches_its_basin_optimum_in_fifty_evaluations() {
+    let d = ProblemFile::from_toml(HAWKMOTH_BENCHMARK, "benchmark", &[])
+        .expect("benchmark")
+        .design(None)
+        .expect("design");
+    let pls: Vec<f64> = SEEDS
+        .iter()
+        .map(|&seed| {
+            let s = Settings {
+                method: Method::Global,
+                budget: 50,
+                seed,
+                start: d.start(),
+                ..Settings::default()
+            };
+            let r = optimize(&d, &s, None).expect("valid settings");
+            assert!(r.evaluations <= 50);
+            r.best_record().and_then(|b| b.objective()).unwrap_or(0.0)
+        })
+        .collect();
+    let reached = pls.iter().filter(|&&pl| pl >= 0.2250).count();
+    assert!(reached >= 2, "{reached} of 3 seeds reach 0.2250: {pls:?}");
+}

@@ -284,6 +284,7 @@ fn polish(
             until,
             bound: POLISH_BOX,
             curvature: true,
+            margin: 0.0,
         };
         let (stop, end) = sqp::solve(runner, bounds, x, how);
         if let Some(i) = end {

@@ -56,10 +56,12 @@ impl Missing {
     }
 }
 
-/// The point of record `index` with its derivatives; `None` when it
-/// failed, or a difference could not be formed (both sides failed or the
-/// budget ran out).
-pub fn point(runner: &Runner<'_>, bounds: &Bounds, index: usize) -> Option<Point> {
+/// The point of record `index` with its derivatives, a constraint the
+/// problem does not differentiate differenced where it holds by less than
+/// `margin` (the method's [`MARGIN`]; 0: only where it is violated);
+/// `None` when it failed, or a difference could not be formed (both
+/// sides failed or the budget ran out).
+pub fn point(runner: &Runner<'_>, bounds: &Bounds, index: usize, margin: f64) -> Option<Point> {
     let record = runner.record(index);
     let e = record.outcome.ok()?;
     let u = DVector::from_vec(bounds.to_unit(&record.x));
@@ -88,7 +90,7 @@ pub fn point(runner: &Runner<'_>, bounds: &Bounds, index: usize) -> Option<Point
                     .constraints
                     .iter()
                     .zip(&e.constraints)
-                    .map(|(row, &g)| row.is_none() && g < MARGIN)
+                    .map(|(row, &g)| row.is_none() && g < margin)
                     .collect(),
             }
         }
@@ -205,7 +207,7 @@ mod tests {
         let runner = Runner::new(p, &Settings::default()).expect("valid");
         let i = runner.evaluate(&[10.0, 5.0]).expect("budget");
         let bounds = runner.bounds().clone();
-        let x = point(&runner, &bounds, i).expect("a point");
+        let x = point(&runner, &bounds, i, MARGIN).expect("a point");
         let (hf, hg) = hessians(&runner, &bounds, &x).expect("hessians");
         let w = [48.0, 50.0];
         let f = DMatrix::from_row_slice(2, 2, &[0.02 * w[0] * w[0], 0.0, 0.0, 2.0 * w[1] * w[1]]);

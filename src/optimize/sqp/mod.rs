@@ -89,6 +89,7 @@ impl Solver for SqpSolver {
             until: runner.budget(),
             bound: 1.0,
             curvature: false,
+            margin: derivatives::MARGIN,
         };
         let (stop, last) = solve(runner, &bounds, &start, how);
         if let Some(i) = last {
@@ -110,6 +111,11 @@ pub struct Local {
     /// Start from the Lagrangian Hessian of [`derivatives::hessians`]
     /// (n more evaluations, see [`initial_hessian`]) instead of B = I.
     pub curvature: bool,
+    /// A constraint the problem does not differentiate is differenced
+    /// (n more evaluations per iterate) where it holds by less than this
+    /// ([`derivatives::MARGIN`] for method sqp); elsewhere the QP ignores
+    /// it and the merit still rejects a step that breaks it.
+    pub margin: f64,
 }
 
 /// One SQP solve inside `region` (the run's box, or a sub-box of it) from
@@ -126,8 +132,9 @@ pub fn solve(
         until,
         bound,
         curvature,
+        margin,
     } = how;
-    let Some(mut x) = start_point(runner, region, start) else {
+    let Some(mut x) = start_point(runner, region, start, margin) else {
         let stop = if runner.exhausted() {
             StopReason::Budget
         } else {
@@ -201,7 +208,7 @@ pub fn solve(
                 continue;
             }
         };
-        let Some(next) = derivatives::point(runner, region, i) else {
+        let Some(next) = derivatives::point(runner, region, i, margin) else {
             let stop = if runner.exhausted() {
                 StopReason::Budget
             } else {
@@ -254,13 +261,13 @@ pub fn initial_hessian(runner: &Runner<'_>, region: &Bounds, x: &Point) -> Optio
 
 /// The start point, or the first successful one of its halvings toward the
 /// box centre, with its derivatives.
-fn start_point(runner: &Runner<'_>, region: &Bounds, start: &[f64]) -> Option<Point> {
+fn start_point(runner: &Runner<'_>, region: &Bounds, start: &[f64], margin: f64) -> Option<Point> {
     let centre = DVector::from_element(start.len(), 0.5);
     let mut u = DVector::from_vec(region.to_unit(&region.project(start)));
     for _ in 0..=START_SHRINKS {
         let i = runner.evaluate(&region.at_unit(u.as_slice()))?;
         if runner.record(i).outcome.is_ok() {
-            return derivatives::point(runner, region, i);
+            return derivatives::point(runner, region, i, margin);
         }
         u = &centre + 0.5 * (&u - &centre);
     }
