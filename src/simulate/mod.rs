@@ -16,7 +16,7 @@ use crate::physics::model::Model;
 use crate::physics::{DofVec, NDOF};
 
 pub use crate::integrate::floquet::{Stability, StabilityVerdict};
-pub use crate::integrate::record::{Stats, TimeSeries};
+pub use crate::integrate::record::{RefinementWork, Stats, TimeSeries};
 
 /// How the periodic state was found: the solver and the final cycle-start
 /// mismatch against its tolerance (scaled units, docs/numerics.md).
@@ -118,8 +118,11 @@ pub struct SimResult {
     pub final_march: FinalMarch,
 }
 
-/// The final cycle's states (without its step sensitivities: ~70 kB at
-/// 400 steps). Not part of a result's value: equality and `Debug` ignore it.
+/// The final cycle's states (~70 kB at 400 steps), with the step data and
+/// monodromy the periodic search built at its start where it has them
+/// ([`crate::integrate::periodic::Periodic::cycle`]; ~250 kB more on the
+/// half-period map, twice that on the full cycle). Not part of a result's
+/// value: equality and `Debug` ignore it.
 #[derive(Clone, Default)]
 pub struct FinalMarch(pub Option<std::sync::Arc<crate::integrate::cycle::Marched>>);
 
@@ -484,16 +487,31 @@ fn search(
                     fallback_from: None,
                     refined_from: None,
                 };
-                let stability = refine_verdict(model, &attempt, &p.start, orbit_stability(model, &p));
+                // An orbit the half-period search handed over is not a
+                // stable symmetric one: its refinements shoot on the
+                // cycle map from the start.
+                let refine_with = PeriodicSettings {
+                    acceleration: if p.solver == Acceleration::Shooting {
+                        Acceleration::Shooting
+                    } else {
+                        attempt.acceleration
+                    },
+                    ..attempt
+                };
+                let stability = refine_verdict(
+                    model,
+                    &refine_with,
+                    &p.start,
+                    orbit_stability(model, &p),
+                    &mut p.stats.verdict_refinement,
+                );
                 let state = PeriodicState {
                     w: p.start.0.into(),
                     wd: p.start.1.into(),
                 };
                 let series = p.cycle.series(model);
                 let mut r = reduce(series, p.stats, model.drive.frequency, status);
-                let mut cycle = p.cycle;
-                (cycle.local, cycle.matrices, cycle.monodromy) = (Vec::new(), Vec::new(), None);
-                r.final_march = FinalMarch(Some(std::sync::Arc::new(cycle)));
+                r.final_march = FinalMarch(Some(std::sync::Arc::new(p.cycle)));
                 r.stability = stability;
                 r.periodic_state = state;
                 return Ok(r);
@@ -540,7 +558,7 @@ fn orbit_stability(model: &Model, p: &crate::integrate::periodic::Periodic) -> S
 }
 
 /// Margins | |μ| − 1 | below which the verdict is refined
-/// ([`refine_verdict`]): five times the largest change of the largest
+/// (the private `refine_verdict`): five times the largest change of the largest
 /// multiplier from 400 to 1600 steps per cycle at the damped optima
 /// (0.05, docs/numerics.md, *The verdict's error*).
 pub const VERDICT_BAND: f64 = 0.25;
@@ -556,11 +574,13 @@ pub const VERDICT_DOUBLINGS: usize = 3;
 /// [`VERDICT_DOUBLINGS`] times, until the margin exceeds the estimate
 /// (`resolved`). The finest multipliers are reported and `stable` is
 /// theirs. A refinement that fails leaves the last verdict unresolved.
+/// The solves' work is added to `work`.
 fn refine_verdict(
     model: &Model,
     set: &PeriodicSettings,
     start: &(DofVec, DofVec),
     mut s: Stability,
+    work: &mut RefinementWork,
 ) -> Stability {
     s.verdict_steps = set.steps_per_cycle;
     let mut last = s.max_floquet_modulus;
@@ -574,9 +594,11 @@ fn refine_verdict(
         if at.steps_per_cycle > crate::params::MAX_STEPS_PER_CYCLE {
             break;
         }
+        work.solves += 1;
         let Ok(p) = steady_state_from(model, &at, Some(&from)) else {
             break;
         };
+        work.add(&p.stats);
         let fine = orbit_stability(model, &p);
         if !fine.max_floquet_modulus.is_finite() {
             break;

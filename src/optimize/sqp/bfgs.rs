@@ -42,6 +42,16 @@ impl Bfgs {
         }
     }
 
+    /// B = `b` (symmetric positive definite), taken as it is: the first
+    /// update does not rescale it; a reset returns to diag(`initial`).
+    pub fn from(b: DMatrix<f64>, initial: DVector<f64>) -> Bfgs {
+        Bfgs {
+            b,
+            updated: true,
+            initial,
+        }
+    }
+
     /// Back to B = B₀ (after a step the line search could not accept).
     pub fn reset(&mut self) {
         *self = Bfgs::new(self.initial.clone());
