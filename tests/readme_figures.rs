@@ -28,19 +28,9 @@ struct Reported {
 /// `flapopt optimize`'s optimum.
 const DEFAULT_OPTIMUM: Reported = Reported {
     file: None,
-    k_alpha: 3.8044328014298276e-4,
-    k_phi: 5.7597677919230495e-3,
-    amplitude_deg: 43.10514081781239,
-};
-/// A design of the benchmark's flat basin, 0.24 % above the optimum in PL
-/// (the optimum of `shooting` on the full cycle), whose largest multiplier
-/// lies outside the refinement band at every step: docs/numerics.md, *The
-/// multipliers and the step*.
-const BENCHMARK_DESIGN: Reported = Reported {
-    file: None,
-    k_alpha: 3.3617720e-4,
-    k_phi: 1.01936107e-2,
-    amplitude_deg: 51.541654,
+    k_alpha: 3.3617407653142146e-4,
+    k_phi: 1.0193516349375922e-2,
+    amplitude_deg: 51.54217493535279,
 };
 /// `flapopt optimize problems/robobee.toml`'s optimum.
 const ROBOBEE_OPTIMUM: Reported = Reported {
@@ -52,9 +42,9 @@ const ROBOBEE_OPTIMUM: Reported = Reported {
 /// `flapopt optimize problems/nano_hummingbird.toml`'s optimum.
 const NANO_OPTIMUM: Reported = Reported {
     file: Some("nano_hummingbird.toml"),
-    k_alpha: 1.2872051974066497e-3,
-    k_phi: 1.7340905394443384e-2,
-    amplitude_deg: 53.99515747095623,
+    k_alpha: 1.1790204351363868e-3,
+    k_phi: 8.42228505766142e-3,
+    amplitude_deg: 41.684483233105524,
 };
 
 /// The problem, its design problem, and the parameters at the design.
@@ -115,15 +105,15 @@ fn assert_local_optimum(design: &WingDesign, params: &Params, base: &SimResult) 
 
 #[test]
 fn default_optimum() {
-    // docs/benchmarks.md: PL 0.22559 at k_α 3.80e-4, k_φ 5.76e-3, 43.1°,
-    // L̄ = 0.0200 N, largest Floquet multiplier 0.876 ± 0.052 (refined at
-    // 800 steps), lift constraint active.
+    // docs/benchmarks.md: PL 0.22613 at k_α 3.36e-4, k_φ 1.02e-2, 51.5°,
+    // L̄ = 0.0200 N, largest Floquet multiplier 0.650 (outside the
+    // refinement band: the file's 400 steps), lift constraint active.
     let (_, design, params) = load(&DEFAULT_OPTIMUM);
     let r = simulate(&params).expect("simulates");
-    near("PL", r.lift_per_power_n_per_w, 0.22559, 1e-4);
+    near("PL", r.lift_per_power_n_per_w, 0.22613, 1e-4);
     near("L", r.mean_lift_n, 0.0200, 2.5e-3);
-    near("|mu|", r.stability.max_floquet_modulus, 0.8762, 1e-3);
-    assert_eq!(r.stability.verdict_steps, 800);
+    near("|mu|", r.stability.max_floquet_modulus, 0.6501, 1e-3);
+    assert_eq!(r.stability.verdict_steps, 400);
     assert!(r.stability.stable);
     assert_local_optimum(&design, &params, &r);
 }
@@ -188,44 +178,44 @@ fn nano_hummingbird_optimum() {
     assert_vehicle(
         &NANO_OPTIMUM,
         &VehicleRow {
-            total_lift_n: 0.187,
+            total_lift_n: 0.186,
             lift_to_weight: 1.00,
-            total_power_w: 1.30,
-            specific_power_w_per_kg: 68.4,
-            peak_driver_torque_nm: 7.87e-3,
-            peak_driver_power_w: 1.37,
-            hover_min: Some(10.3),
-            max_floquet_modulus: 0.522,
+            total_power_w: 1.24,
+            specific_power_w_per_kg: 65.2,
+            peak_driver_torque_nm: 8.76e-3,
+            peak_driver_power_w: 1.19,
+            hover_min: Some(10.8),
+            max_floquet_modulus: 0.968,
         },
     );
 }
 
 /// docs/vehicles.md: the Nano Hummingbird file's global run (seed 1, 100
-/// simulations) stops short: a design 0.55 % better in PL₊ than the one it
-/// reports is feasible and stable under the file's own settings (it is
-/// where a run of the same file with 50 midpoint strips and no damping
-/// ended). Measured: PL₊ 0.14447 against 0.14368, largest |μ| 0.504.
+/// simulations) passes the ridge design where a run of the same file with
+/// 50 midpoint strips and no damping ended (feasible and stable under the
+/// file's settings, PL₊ 0.14447, largest |μ| 0.504): the reported design
+/// is 4.2 % better in PL₊ (0.15054), stable with the thinner margin of
+/// |μ| 0.968 ± 0.018 (refined at 800 steps).
 #[test]
-fn nano_hummingbird_run_stops_short_of_a_better_design() {
+fn nano_hummingbird_run_passes_the_ridge_design() {
     let (_, design, params) = load(&NANO_OPTIMUM);
-    let (reported, _) = assess(&design, &simulate(&params).expect("simulates"));
-    let (_, _, better_params) = load(&Reported {
+    let r = simulate(&params).expect("simulates");
+    let (reported, feasible) = assess(&design, &r);
+    assert!(feasible && r.stability.stable, "{:?}", r.stability);
+    let (_, _, ridge_params) = load(&Reported {
         k_alpha: 0.0013076015668073175,
         k_phi: 0.01582155750236378,
         amplitude_deg: 52.57851420309704,
         ..NANO_OPTIMUM
     });
-    let b = simulate(&better_params).expect("simulates");
-    let (better, feasible) = assess(&design, &b);
+    let b = simulate(&ridge_params).expect("simulates");
+    let (ridge, feasible) = assess(&design, &b);
     assert!(feasible && b.stability.stable, "{:?}", b.stability);
-    near("better design: PL+", better, 0.14447, 5e-4);
-    near("reported design: PL+", reported, 0.14368, 5e-4);
-    near(
-        "better design: |mu|",
-        b.stability.max_floquet_modulus,
-        0.504,
-        2e-3,
-    );
+    near("ridge design: PL+", ridge, 0.14447, 5e-4);
+    near("reported design: PL+", reported, 0.15054, 5e-4);
+    near("ridge design: |mu|", b.stability.max_floquet_modulus, 0.504, 2e-3);
+    near("reported design: |mu|", r.stability.max_floquet_modulus, 0.9680, 1e-3);
+    assert_eq!(r.stability.verdict_steps, 800);
 }
 
 /// docs/vehicles.md: how far the RoboBee file's global run depends on the
@@ -280,12 +270,14 @@ fn robobee_optimum() {
 #[test]
 fn the_largest_multiplier_depends_on_the_step() {
     // docs/numerics.md, *The multipliers and the step*: the reported largest
-    // |μ| at 400, 800 and 1600 steps per cycle. The vehicles' 2 % structural
-    // damping settles it; the undamped benchmark moves by 0.03.
+    // |μ| at 400, 800 and 1600 steps per cycle (the Nano Hummingbird's
+    // refined once to twice the steps: it lies inside the refinement band).
+    // The vehicles' 2 % structural damping settles it; the undamped
+    // benchmark moves by 0.03.
     let cases = [
-        (BENCHMARK_DESIGN, [0.6501, 0.6168, 0.6334]),
+        (DEFAULT_OPTIMUM, [0.6501, 0.6168, 0.6335]),
         (ROBOBEE_OPTIMUM, [0.3427, 0.3431, 0.3432]),
-        (NANO_OPTIMUM, [0.5216, 0.5180, 0.5173]),
+        (NANO_OPTIMUM, [0.9680, 0.9739, 0.9754]),
     ];
     for (d, moduli) in cases {
         let (_, _, mut params) = load(&d);

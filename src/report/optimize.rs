@@ -119,10 +119,22 @@ pub struct KktReport {
 }
 
 impl KktReport {
-    /// The report of `run`'s KKT test, if the method made one.
+    /// The report of `run`'s KKT test, if the method made one at the best
+    /// design (the same point to 1e-6 relative in every variable; a test
+    /// the method last made elsewhere says nothing about the answer).
     pub fn new(design: &WingDesign, run: &OptResult) -> Option<KktReport> {
         let k = run.kkt.as_ref()?;
-        let e = run.history.get(k.index)?.outcome.as_ref().ok()?;
+        let tested = run.history.get(k.index)?;
+        let best = run.best_record()?;
+        let same = tested
+            .x
+            .iter()
+            .zip(&best.x)
+            .all(|(a, b)| (a - b).abs() <= 1e-6 * b.abs().max(f64::MIN_POSITIVE));
+        if !same {
+            return None;
+        }
+        let e = tested.outcome.as_ref().ok()?;
         let active = design.active_constraints(e);
         let multipliers: BTreeMap<&'static str, f64> = design
             .constraints()
@@ -667,5 +679,10 @@ mod tests {
         kkt_text(&mut t, &k);
         assert!(t.contains("KKT at evaluation 5: residual 2.0e-7"), "{t}");
         assert!(t.contains("price of lift dPL/dL_min = -0.670 (N/W)/N"), "{t}");
+        // A test at another point than the best is not the answer's.
+        let best = run.best_record().unwrap().x.clone();
+        let other = run.history.iter().position(|r| r.x != best).unwrap();
+        run.kkt.as_mut().unwrap().index = other;
+        assert!(KktReport::new(&design, &run).is_none());
     }
 }
