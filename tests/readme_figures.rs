@@ -213,8 +213,18 @@ fn nano_hummingbird_run_passes_the_ridge_design() {
     assert!(feasible && b.stability.stable, "{:?}", b.stability);
     near("ridge design: PL+", ridge, 0.14447, 5e-4);
     near("reported design: PL+", reported, 0.15054, 5e-4);
-    near("ridge design: |mu|", b.stability.max_floquet_modulus, 0.504, 2e-3);
-    near("reported design: |mu|", r.stability.max_floquet_modulus, 0.9680, 1e-3);
+    near(
+        "ridge design: |mu|",
+        b.stability.max_floquet_modulus,
+        0.504,
+        2e-3,
+    );
+    near(
+        "reported design: |mu|",
+        r.stability.max_floquet_modulus,
+        0.9680,
+        1e-3,
+    );
     assert_eq!(r.stability.verdict_steps, 800);
 }
 
