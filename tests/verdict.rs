@@ -69,7 +69,7 @@ fn no_flip_of_the_verdict_between_designs_1e_9_apart() {
 /// The verdict's refinement is counted in `stats.verdict_refinement`, and
 /// it is the solve that `simulate_from` runs by itself at twice the steps
 /// from the same orbit, on the cycle map where the half-period search
-/// handed the orbit over. At the default optimum (k_α 3.8044e-4, k_φ
+/// handed the orbit over. At the benchmark's 43.1° design (k_α 3.8044e-4, k_φ
 /// 5.7598e-3, 43.105°; an orbit the cycle map's shooting finds, |μ| 0.876
 /// at 400 steps, inside the refinement band) one refinement at 800 steps
 /// resolves it; measured 8 800 steps, 17 360 Newton iterations and 2 405
