@@ -66,12 +66,14 @@ pub struct OptimizeReport<'a> {
     pub on_bounds: Vec<OnBound>,
     /// Constraints active at `best` (|g| ≤ 1e-3).
     pub active_constraints: Vec<&'static str>,
-    /// ΔPL per ±10 % of each variable at `best` (empty until computed).
+    /// ΔPL per ±10 % of each variable at `best` (empty until computed, and
+    /// where the KKT test stands in for it, [`KKT_REPLACES_PROBES`]).
     pub sensitivity: Vec<Sensitivity>,
     /// How `sensitivity` was obtained.
     pub sensitivity_method: &'static str,
-    /// The first-order optimality test at the method's final iterate
-    /// (`sqp`): its residuals and the active constraints' multipliers.
+    /// The first-order optimality test at the best design, where the
+    /// method made one there (`sqp`, `global`'s gradient polishing): its
+    /// residuals and the active constraints' multipliers.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub kkt: Option<KktReport>,
     /// The steps of `sensitivity` that are feasible and better than `best`:
@@ -286,6 +288,23 @@ pub struct AlternativeReport {
 pub const SENSITIVITY_METHOD: &str =
     "2 extra simulations per variable at 1.1 v and 0.9 v (others fixed), not counted in the budget";
 
+/// What [`OptimizeReport::sensitivity_method`] says when the KKT test
+/// stands in for the ±10 % probes ([`KKT_REPLACES_PROBES`]).
+pub const SENSITIVITY_BY_KKT: &str =
+    "the KKT test at the best design (converged, smooth active constraints only); no probes";
+
+/// A KKT residual at the best design at most this, with only smooth
+/// constraints active (lift, mean power) and the net mean power in PL,
+/// replaces the ±10 % probes as the sensitivity study: the multipliers
+/// price the active constraints and the gradient says no small step
+/// helps. Elsewhere (an unconverged or missing test, a peak, an amplitude
+/// or the stability verdict active, or P̄₊ in PL) the probes are made.
+pub const KKT_REPLACES_PROBES: f64 = 1e-5;
+
+/// Active constraints whose gradient is smooth (the others are peaks,
+/// amplitudes or the Floquet verdict).
+const SMOOTH_CONSTRAINTS: [&str; 2] = ["min_lift_n", "max_power_w"];
+
 /// The design variables at normalised `x`, by key, in physical units.
 fn physical_variables(design: &WingDesign, x: &[f64]) -> BTreeMap<&'static str, f64> {
     design
@@ -384,8 +403,25 @@ impl<'a> OptimizeReport<'a> {
 }
 
 impl OptimizeReport<'_> {
-    /// Adds the sensitivity study at the best point (2n simulations).
+    /// Whether the KKT test stands in for the probes ([`KKT_REPLACES_PROBES`]).
+    fn kkt_replaces_probes(&self, design: &WingDesign) -> bool {
+        self.kkt
+            .as_ref()
+            .is_some_and(|k| k.residual <= KKT_REPLACES_PROBES)
+            && design.power() == PowerMeasure::Net
+            && self
+                .active_constraints
+                .iter()
+                .all(|c| SMOOTH_CONSTRAINTS.contains(c))
+    }
+
+    /// Adds the sensitivity study at the best point (2n simulations),
+    /// unless the KKT test stands in for it ([`KKT_REPLACES_PROBES`]).
     pub fn with_sensitivity(mut self, design: &WingDesign, run: &OptResult) -> Self {
+        if self.kkt_replaces_probes(design) {
+            self.sensitivity_method = SENSITIVITY_BY_KKT;
+            return self;
+        }
         if let Some((r, pl)) = run
             .best_record()
             .and_then(|r| r.objective().map(|pl| (r, pl)))
@@ -553,6 +589,9 @@ fn analysis_text(t: &mut String, report: &OptimizeReport<'_>) {
     if let Some(k) = &report.kkt {
         kkt_text(t, k);
     }
+    if report.sensitivity_method == SENSITIVITY_BY_KKT {
+        let _ = writeln!(t, "  sensitivity: {}", report.sensitivity_method);
+    }
     if !report.sensitivity.is_empty() {
         let _ = writeln!(
             t,
@@ -684,5 +723,39 @@ mod tests {
         let other = run.history.iter().position(|r| r.x != best).unwrap();
         run.kkt.as_mut().unwrap().index = other;
         assert!(KktReport::new(&design, &run).is_none());
+    }
+
+    /// The KKT test replaces the ±10 % probes only when it converged at the
+    /// best design with smooth constraints active and net power in PL.
+    #[test]
+    fn a_converged_kkt_test_replaces_the_probes() {
+        let problem = ProblemFile::from_toml(HAWKMOTH_BENCHMARK, "t", &[]).unwrap();
+        let design = problem.design(None).unwrap();
+        let run = sample_run();
+        let settings = RunChoice::default();
+        let mut report =
+            OptimizeReport::new(&design, &run, &settings, &problem, design.constraints());
+        let kkt = |residual| KktReport {
+            evaluation: 0,
+            residual,
+            stationarity: residual,
+            complementarity: 0.0,
+            feasibility: 0.0,
+            multipliers: BTreeMap::new(),
+            price_of_lift_per_n: None,
+            lift_elasticity: None,
+        };
+        report.active_constraints = vec!["min_lift_n"];
+        report.kkt = Some(kkt(2e-7));
+        assert!(report.kkt_replaces_probes(&design));
+        report.active_constraints = vec!["min_lift_n", "max_driver_torque_nm"];
+        assert!(!report.kkt_replaces_probes(&design), "a peak is active");
+        report.active_constraints = vec!["min_lift_n"];
+        report.kkt = Some(kkt(1e-3));
+        assert!(!report.kkt_replaces_probes(&design), "not converged");
+        report.kkt = None;
+        assert!(!report.kkt_replaces_probes(&design), "no test");
+        let report = report.with_sensitivity(&design, &run);
+        assert_eq!(report.sensitivity_method, SENSITIVITY_METHOD);
     }
 }
