@@ -99,7 +99,7 @@ pub struct OptimizeReport<'a> {
 /// the multipliers named and the lift multiplier as a price.
 #[derive(Debug, Serialize)]
 pub struct KktReport {
-    /// The evaluation tested (the method's final iterate).
+    /// The evaluation tested (the best design's, or one at the same point).
     pub evaluation: usize,
     /// The largest of the three residuals below.
     pub residual: f64,
@@ -145,19 +145,21 @@ impl KktReport {
             .filter(|(c, _)| active.contains(&c.name()))
             .map(|(c, &l)| (c.name(), l))
             .collect();
+        // The price of lift needs an active lift constraint; the residuals
+        // and multipliers are reported without one.
         let lift = design
             .constraints()
             .iter()
-            .find(|c| matches!(c, Constraint::MinLiftN(_)))?;
-        let lambda = multipliers.get(lift.name()).copied();
+            .find(|c| matches!(c, Constraint::MinLiftN(_)));
+        let priced = lift.and_then(|c| multipliers.get(c.name()).map(|&l| (l, c.limit())));
         Some(KktReport {
             evaluation: k.index,
             residual: k.residual(),
             stationarity: k.stationarity,
             complementarity: k.complementarity,
             feasibility: k.feasibility,
-            price_of_lift_per_n: lambda.map(|l| -l / lift.limit()),
-            lift_elasticity: lambda.map(|l| -l / e.objective),
+            price_of_lift_per_n: priced.map(|(l, limit)| -l / limit),
+            lift_elasticity: priced.map(|(l, _)| -l / e.objective),
             multipliers,
         })
     }
