@@ -103,8 +103,9 @@ pub struct OptResult {
     /// Gradients the problem computed (`Runner::gradient`; not in the
     /// evaluation budget, finite differences are evaluations).
     pub gradients: usize,
-    /// The first-order optimality test at the method's final iterate,
-    /// when the method makes one (`sqp`).
+    /// The first-order optimality test at the best feasible point when a
+    /// method made one there, else at the last point tested (`sqp`, and
+    /// the global method's gradient polishes).
     pub kkt: Option<Kkt>,
 }
 
@@ -255,7 +256,7 @@ struct State {
     /// Gradients computed.
     gradients: usize,
     /// The last KKT test a solver filed.
-    kkt: Option<Kkt>,
+    kkts: Vec<Kkt>,
 }
 
 impl State {
@@ -319,7 +320,7 @@ impl<'a> Runner<'a> {
                 local_optima: Vec::new(),
                 reused: 0,
                 gradients: 0,
-                kkt: None,
+                kkts: Vec::new(),
             }),
             done: Condvar::new(),
         })
@@ -415,10 +416,10 @@ impl<'a> Runner<'a> {
         self.lock().local_optima.clone()
     }
 
-    /// Files the KKT test at the method's final iterate (the last one filed
-    /// is the result's [`OptResult::kkt`]).
+    /// Files a KKT test (the result's [`OptResult::kkt`] is the last one
+    /// filed at the best feasible point, or else the last one filed).
     pub fn file_kkt(&self, kkt: Kkt) {
-        self.lock().kkt = Some(kkt);
+        self.lock().kkts.push(kkt);
     }
 
     /// The problem's gradients at record `i` (a successful evaluation), or
@@ -608,7 +609,10 @@ impl<'a> Runner<'a> {
             history,
             reused: st.reused,
             gradients: st.gradients,
-            kkt: st.kkt,
+            kkt: best
+                .and_then(|b| st.kkts.iter().rev().find(|k| k.index == b))
+                .or(st.kkts.last())
+                .cloned(),
         }
     }
 }
