@@ -71,11 +71,12 @@
 //!      start.
 //!
 //! 5. **Final refinement.** The last ⌊B·`FINAL_SHARE`⌋ evaluations polish
-//!    the best point: with gradients as in step 4 (the run ends
-//!    `converged` when the gradient method passes its KKT test before the
-//!    budget is spent), otherwise the trust region on the whole box from
-//!    the best point (Δ₀ = 0.05 of the box), which also continues a local
-//!    solve cut short by its cap.
+//!    the best point: with gradients as in step 4 (none when the best point
+//!    ends a polish that passed its KKT test), and a refinement that ends
+//!    with budget left (converged, or stalled) gives the rest back to steps
+//!    3–4, once; otherwise the trust region on the whole box from the best
+//!    point (Δ₀ = 0.05 of the box), which also continues a local solve cut
+//!    short by its cap.
 //!
 //! Steps 3–4 repeat until B − ⌊B·`FINAL_SHARE`⌋ evaluations are used.
 //! Every random choice comes from `StdRng::seed_from_u64(seed)` and batches
@@ -237,8 +238,9 @@ impl Solver for GlobalSolver {
                 Polisher::Gradient if converged.contains(&best) => StopReason::Converged,
                 Polisher::Gradient => polish(runner, &bounds, &x, budget, polisher)?.0,
             };
-            let done = matches!(stop, StopReason::Converged | StopReason::Tolerance);
-            if runner.exhausted() || !done || final_from == budget {
+            // A refinement that ends before the budget (converged, or
+            // stalled) gives the rest back to exploration, once.
+            if runner.exhausted() || final_from == budget {
                 return Ok(stop);
             }
             final_from = budget;
