@@ -44,10 +44,14 @@ const SLSQP: [(&str, usize); 7] = [
     ("HS65", 9),
 ];
 
-/// sqp needs at most 2 evaluations more than SLSQP on each problem to
-/// 1e-6 (measured: as many on five, one more on HS18 and HS29) and at
-/// most 10 % more in all (measured 57 against 55); the KKT test filed at
-/// the final iterate passes to 1e-5 (measured ≤ 1e-6).
+/// sqp needs at most one evaluation more than SLSQP to 1e-6, on any
+/// problem and in all (measured: as many on six, 56 against 55; HS29 12
+/// against 11, the last step's linearisation error of its curved
+/// constraint, 1.1e-8, just above the feasibility rule: SLSQP's steps
+/// from its 8th point leave its linearisation g + ∇gᵀd at 5e-6 to 3e-5,
+/// not 0, and its 11th point lands inside by 1.8e-5; docs/optimizers.md);
+/// the KKT test filed at the final iterate passes to 1e-5 (measured ≤
+/// 1.1e-8).
 #[test]
 fn sqp_solves_hs_to_1e6_as_fast_as_slsqp_and_passes_kkt() {
     let (mut ours, mut theirs) = (0, 0);
@@ -61,7 +65,7 @@ fn sqp_solves_hs_to_1e6_as_fast_as_slsqp_and_passes_kkt() {
             .expect("recorded");
         let hit = first_hit(&a, &r);
         assert!(
-            hit.is_some_and(|h| h <= slsqp + 2),
+            hit.is_some_and(|h| h <= slsqp + 1),
             "{name}: first hit {hit:?}, SLSQP {slsqp} ({} evaluations, {})",
             r.evaluations,
             r.stop_reason
@@ -78,10 +82,7 @@ fn sqp_solves_hs_to_1e6_as_fast_as_slsqp_and_passes_kkt() {
         );
     }
     println!("in all: sqp {ours}, SLSQP {theirs}");
-    assert!(
-        10 * ours <= 11 * theirs,
-        "sqp {ours} against SLSQP {theirs}"
-    );
+    assert!(ours <= theirs + 1, "sqp {ours} against SLSQP {theirs}");
 }
 
 /// The multipliers sqp reports are the known ones: HS18 λ = (0.2, 0) and

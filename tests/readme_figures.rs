@@ -42,9 +42,9 @@ const ROBOBEE_OPTIMUM: Reported = Reported {
 /// `flapopt optimize problems/nano_hummingbird.toml`'s optimum.
 const NANO_OPTIMUM: Reported = Reported {
     file: Some("nano_hummingbird.toml"),
-    k_alpha: 1.1790204351363868e-3,
-    k_phi: 8.42228505766142e-3,
-    amplitude_deg: 41.684483233105524,
+    k_alpha: 1.1759332300164673e-3,
+    k_phi: 8.471018291528548e-3,
+    amplitude_deg: 41.638845304870316,
 };
 
 /// The problem, its design problem, and the parameters at the design.
@@ -178,14 +178,14 @@ fn nano_hummingbird_optimum() {
     assert_vehicle(
         &NANO_OPTIMUM,
         &VehicleRow {
-            total_lift_n: 0.186,
+            total_lift_n: 0.187,
             lift_to_weight: 1.00,
             total_power_w: 1.24,
-            specific_power_w_per_kg: 65.2,
-            peak_driver_torque_nm: 8.76e-3,
+            specific_power_w_per_kg: 65.3,
+            peak_driver_torque_nm: 8.82e-3,
             peak_driver_power_w: 1.19,
-            hover_min: Some(10.8),
-            max_floquet_modulus: 0.968,
+            hover_min: Some(10.7),
+            max_floquet_modulus: 0.966,
         },
     );
 }
@@ -194,8 +194,8 @@ fn nano_hummingbird_optimum() {
 /// simulations) passes the ridge design where a run of the same file with
 /// 50 midpoint strips and no damping ended (feasible and stable under the
 /// file's settings, PL₊ 0.14447, largest |μ| 0.504): the reported design
-/// is 4.2 % better in PL₊ (0.15054), stable with the thinner margin of
-/// |μ| 0.968 ± 0.018 (refined at 800 steps).
+/// is 4.2 % better in PL₊ (0.15050), stable with the thinner margin of
+/// |μ| 0.966 ± 0.018 (refined at 800 steps).
 #[test]
 fn nano_hummingbird_run_passes_the_ridge_design() {
     let (_, design, params) = load(&NANO_OPTIMUM);
@@ -212,7 +212,7 @@ fn nano_hummingbird_run_passes_the_ridge_design() {
     let (ridge, feasible) = assess(&design, &b);
     assert!(feasible && b.stability.stable, "{:?}", b.stability);
     near("ridge design: PL+", ridge, 0.14447, 5e-4);
-    near("reported design: PL+", reported, 0.15054, 5e-4);
+    near("reported design: PL+", reported, 0.15050, 5e-4);
     near(
         "ridge design: |mu|",
         b.stability.max_floquet_modulus,
@@ -222,7 +222,7 @@ fn nano_hummingbird_run_passes_the_ridge_design() {
     near(
         "reported design: |mu|",
         r.stability.max_floquet_modulus,
-        0.9680,
+        0.9656,
         1e-3,
     );
     assert_eq!(r.stability.verdict_steps, 800);
@@ -287,7 +287,7 @@ fn the_largest_multiplier_depends_on_the_step() {
     let cases = [
         (DEFAULT_OPTIMUM, [0.6501, 0.6168, 0.6335]),
         (ROBOBEE_OPTIMUM, [0.3427, 0.3431, 0.3432]),
-        (NANO_OPTIMUM, [0.9680, 0.9739, 0.9754]),
+        (NANO_OPTIMUM, [0.9656, 0.9711, 0.9727]),
     ];
     for (d, moduli) in cases {
         let (_, _, mut params) = load(&d);

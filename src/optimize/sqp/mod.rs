@@ -32,13 +32,15 @@
 //!    evaluation that corrects their linearisation twice over, so the run
 //!    ends with a feasible point beside it.
 //! 3. **Line search** on the l1 merit φ(u) = F(u) + Σᵢ μᵢ max(0, −gᵢ(u))
-//!    with penalties μᵢ ← max(2λᵢ, (μᵢ + 2λᵢ)/2): Kraft's averaging rule
-//!    (D. Kraft, *A software package for sequential quadratic
-//!    programming*, DFVLR-FB 88-28, 1988, the rule of SLSQP, there towards
-//!    λᵢ), which lets a penalty raised early fall back as the
-//!    iterates settle, here towards 2λᵢ so φ stays an exact penalty with
-//!    margin (Nocedal & Wright, *Numerical Optimization*, 2006, Th. 17.3:
-//!    μᵢ > λᵢ; at μᵢ = λᵢ the wing's runs cycle). Its directional
+//!    with penalties μᵢ = 2λᵢ, twice the QP's multipliers of this
+//!    iteration: φ is an exact penalty with margin (Nocedal & Wright,
+//!    *Numerical Optimization*, 2006, Th. 17.3: μᵢ > λᵢ), and d a descent
+//!    direction of it (their Th. 18.2). The penalties follow the current
+//!    multipliers, without the memory of SLSQP's averaging
+//!    μᵢ ← max(λᵢ, (μᵢ + λᵢ)/2) (D. Kraft, *A software package for
+//!    sequential quadratic programming*, DFVLR-FB 88-28, 1988), which keeps
+//!    a penalty the start's multipliers raised for several iterations and
+//!    rejects steps the settled multipliers accept. Its directional
 //!    derivative along d is
 //!    D = ∇Fᵀd + Σᵢ μᵢ ((gᵢ + ∇gᵢᵀd)⁻ − gᵢ⁻); when the objective rises
 //!    along d faster than half the penalised violation falls, the μᵢ of
@@ -162,7 +164,6 @@ pub fn solve(
             .map_or_else(|| Bfgs::new(b0.clone()), |b| Bfgs::from(b, b0.clone())),
         false => Bfgs::new(b0),
     };
-    let mut mu = vec![0.0_f64; x.g.len()];
     let mut fresh = true;
     let mut bound = bound.clamp(MIN_BOUND, 1.0);
     loop {
@@ -190,11 +191,9 @@ pub fn solve(
             return (stop, Some(x.index));
         }
         let m = x.g.len();
-        // Kraft's penalty update, then the raise that makes d a descent
-        // direction of the merit (module docs, 3).
-        for (w, &l) in mu.iter_mut().zip(&lambda) {
-            *w = (2.0 * l).max(0.5 * (*w + 2.0 * l));
-        }
+        // The penalties twice the QP's multipliers, then the raise that
+        // makes d a descent direction of the merit (module docs, 3).
+        let mut mu: Vec<f64> = lambda.iter().map(|l| 2.0 * l).collect();
         let v0: Vec<f64> = x.g.iter().map(|c| (-c).max(0.0)).collect();
         let vlin: Vec<f64> = x.g.iter().zip(&x.dg).map(|(c, a)| (-(c + a.dot(&d))).max(0.0)).collect();
         let slope = x.df.dot(&d);
