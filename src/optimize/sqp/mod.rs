@@ -36,12 +36,13 @@
 //!    iteration: φ is an exact penalty with margin (Nocedal & Wright,
 //!    *Numerical Optimization*, 2006, Th. 17.3: μᵢ > λᵢ), and d a descent
 //!    direction of it (their Th. 18.2). The penalties follow the current
-//!    multipliers, without the memory of SLSQP's averaging
-//!    μᵢ ← max(λᵢ, (μᵢ + λᵢ)/2) (D. Kraft, *A software package for
-//!    sequential quadratic programming*, DFVLR-FB 88-28, 1988), which keeps
-//!    a penalty the start's multipliers raised for several iterations and
-//!    rejects steps the settled multipliers accept. Its directional
-//!    derivative along d is
+//!    multipliers, without the memory of an averaging rule (SLSQP's
+//!    μᵢ ← max(λᵢ, (μᵢ + λᵢ)/2), D. Kraft, *A software package for
+//!    sequential quadratic programming*, DFVLR-FB 88-28, 1988): averaged
+//!    towards 2λᵢ, a penalty the start's multipliers raised stays high
+//!    for several iterations and rejects steps the settled multipliers
+//!    accept (HS18, docs/optimizers.md). Its directional derivative along
+//!    d is
 //!    D = ∇Fᵀd + Σᵢ μᵢ ((gᵢ + ∇gᵢᵀd)⁻ − gᵢ⁻); when the objective rises
 //!    along d faster than half the penalised violation falls, the μᵢ of
 //!    the constraints d reduces are raised until D ≤ −½ Σᵢ μᵢ (gᵢ⁻ −
