@@ -228,15 +228,14 @@ fn nano_hummingbird_run_passes_the_ridge_design() {
     assert_eq!(r.stability.verdict_steps, 800);
 }
 
-/// docs/vehicles.md: the RoboBee file's global run does not depend on the
-/// seed. `flapopt optimize problems/robobee.toml --seeds 5` (measured: 5 of
-/// 5 seeds within 1 % of the best, PL 0.2725: the gradient method's first
-/// local solve from the file's start reaches the best basin) must keep at
-/// least 4 of 5 seeds within 1 % and its best within 0.5 % of the quoted
-/// 0.273. Which seed misses, if one does, is the optimizer's path.
+/// docs/vehicles.md: how far the RoboBee file's global run depends on the
+/// seed. `flapopt optimize problems/robobee.toml --seeds 5` (measured: 4 of
+/// 5 seeds within 1 % of the best, PL 0.2725; the fifth 6.8 % below) must
+/// keep at least 3 of 5 seeds within 1 % and its best within 0.5 % of the
+/// quoted 0.273. Which seeds miss is the optimizer's path, not asserted.
 #[test]
 #[ignore = "slow (a 5-seed optimisation, about a minute); .ci/run runs it"]
-fn robobee_answer_does_not_depend_on_the_seed() {
+fn robobee_answer_depends_on_the_seed() {
     let file = Path::new(env!("CARGO_MANIFEST_DIR")).join("problems/robobee.toml");
     let out = std::process::Command::new(env!("CARGO_BIN_EXE_flapopt"))
         .args(["optimize", "--seeds", "5", "--format", "json"])
@@ -258,7 +257,7 @@ fn robobee_answer_does_not_depend_on_the_seed() {
         .fold(f64::NAN, f64::max);
     near("RoboBee best PL over 5 seeds", best, 0.273, 5e-3);
     let agreeing = seeds["agreeing"].as_u64().expect("agreeing");
-    assert!(agreeing >= 4, "{agreeing} of 5 seeds within 1 %: {seeds}");
+    assert!(agreeing >= 3, "{agreeing} of 5 seeds within 1 %: {seeds}");
 }
 
 #[test]

@@ -5,11 +5,10 @@
 //! maximise f(x) s.t. gᵢ(x) ≥ 0, l ≤ x ≤ u, in unit coordinates
 //! u = (x − l)/(u − l). With budget B:
 //!
-//! 1. **Local solve first.** From the start point, until it converges or
-//!    the run has used ⌈B·`LOCAL_SHARE`⌉ evaluations: the gradient method
-//!    as a polish runs it (step 4) when the problem gives a gradient at the
-//!    start, otherwise the trust-region surrogate ([`SurrogateSolver`]) on
-//!    the whole box. Problems with one basin are solved here.
+//! 1. **Local solve first.** The trust-region surrogate ([`SurrogateSolver`])
+//!    runs from the start point on the whole box until it converges or has
+//!    used ⌈B·`LOCAL_SHARE`⌉ evaluations. Problems with one basin are solved
+//!    here, in the trust region's own evaluations.
 //! 2. **Space-filling design.** A maximin Latin hypercube of N₀ = 3n + 2
 //!    points (the best of `LHS_TRIES` seeded random hypercubes by the
 //!    smallest distance to each other and to the points already evaluated),
@@ -151,31 +150,13 @@ impl Solver for GlobalSolver {
         let n = bounds.dim();
         let budget = runner.budget();
         let mut rng = StdRng::seed_from_u64(settings.seed);
-        // 1. Local solve from the start: the polisher's method (the start's
-        // gradient decides which).
+        // 1. Local solve from the start.
         let local_cap = ((budget as f64) * LOCAL_SHARE).ceil() as usize;
-        let start = settings.start_point(&bounds);
-        runner.evaluate(&start);
-        let polisher = Polisher::for_run(runner, &bounds);
-        // Ends of local solves that converged: the best among them needs no
-        // second polish.
-        let mut converged = Vec::new();
-        match polisher {
-            Polisher::Gradient => {
-                if let (StopReason::Converged | StopReason::Tolerance, Some(end)) =
-                    polish(runner, &bounds, &start, local_cap, polisher)?
-                {
-                    converged.push(end);
-                }
-            }
-            Polisher::TrustRegion => {
-                SurrogateSolver {
-                    max_used: Some(local_cap.max(2 * n + 2)),
-                    ..SurrogateSolver::default()
-                }
-                .run(runner)?;
-            }
+        SurrogateSolver {
+            max_used: Some(local_cap.max(2 * n + 2)),
+            ..SurrogateSolver::default()
         }
+        .run(runner)?;
         let mut tried = Tried {
             local: std::iter::once(0..runner.used()).collect(),
             seeds: Vec::new(),
@@ -183,6 +164,7 @@ impl Solver for GlobalSolver {
         if runner.exhausted() {
             return Ok(StopReason::Budget);
         }
+        let polisher = Polisher::for_run(runner, &bounds);
         // 2. Space-filling design.
         let known = unit_points(runner, &bounds);
         let design = maximin_lhs(3 * n + 2, n, &known, &mut rng);
@@ -192,6 +174,9 @@ impl Solver for GlobalSolver {
         // and explore on with whatever a converged step 5 leaves.
         let mut final_from = budget - ((budget as f64) * FINAL_SHARE) as usize;
         let mut round = 0;
+        // Ends of polishes that converged: the best among them needs no
+        // second polish.
+        let mut converged = Vec::new();
         loop {
             while !runner.exhausted() && runner.used() < final_from {
                 let batch = infill_batch(runner, &bounds, &mut rng);
