@@ -20,6 +20,7 @@ use num_dual::DualNum;
 
 use super::geometry::{Shape, Station};
 use super::jet::{Real, V3};
+use super::plane::{Xz, Yz};
 use super::{dof, DofVec, Vec3, NDOF};
 
 /// Wing-frame quantities shared by all stations at one instant.
@@ -27,25 +28,24 @@ use super::{dof, DofVec, Vec3, NDOF};
 pub struct Frame<S = f64> {
     /// Flapping axis in the body frame, a = R_αᵀ e_Y = [0, cos α, −sin α]
     /// (also the lift direction).
-    pub a: V3<S>,
+    pub a: Yz<S>,
     /// Body angular velocity ω = φ̇_w a + α̇ e_x.
     pub omega: V3<S>,
-    /// Velocity part of the angular acceleration, φ̇_w ȧ.
-    pub omega_dot_vel: V3<S>,
+    /// Velocity part of the angular acceleration, φ̇_w ȧ = φ̇_w α̇ [0, −sin α, −cos α].
+    pub omega_dot_vel: Yz<S>,
 }
 
 impl<S: Real> Frame<S> {
     #[inline(always)]
     pub fn new(w: &[S; NDOF], wd: &[S; NDOF]) -> Frame<S> {
         let (sa, ca) = w[dof::ALPHA].sin_cos();
-        let zero = S::from(0.0);
-        let a = V3::new(zero, ca, -sa);
+        let a = Yz::new(ca, -sa);
         let phid = wd[dof::PHI_W];
         let ad = wd[dof::ALPHA];
         Frame {
             a,
-            omega: a * phid + V3::ex() * ad,
-            omega_dot_vel: V3::new(zero, -sa, -ca) * (phid * ad),
+            omega: V3::new(ad, a.y * phid, a.z * phid),
+            omega_dot_vel: Yz::new(-sa, -ca) * (phid * ad),
         }
     }
 }
@@ -97,10 +97,10 @@ struct Pose<S> {
     ce: S,
     sz: S,
     cz: S,
-    p0: V3<S>,
+    p0: Xz<S>,
     p1: V3<S>,
     n: V3<S>,
-    m: V3<S>,
+    m: Xz<S>,
 }
 
 /// A station's shape state: stretch s = 1 + u/R, twist η and bending ζ
@@ -146,7 +146,6 @@ impl<S: Real> Pose<S> {
         let s = sh.s;
         let (se, ce) = sh.eta.sin_cos();
         let (sz, cz) = sh.zeta.sin_cos();
-        let zero = S::from(0.0);
         let sx = s * x0;
         Pose {
             x0,
@@ -159,10 +158,10 @@ impl<S: Real> Pose<S> {
             ce,
             sz,
             cz,
-            p0: V3::new(sx * cz + g.root_offset, zero, sx * sz),
+            p0: Xz::new(sx * cz + g.root_offset, sx * sz),
             p1: V3::new(-(sz * se), ce, cz * se),
             n: V3::new(-(sz * ce), -se, cz * ce),
-            m: V3::new(cz, zero, sz),
+            m: Xz::new(cz, sz),
         }
     }
 }
@@ -285,17 +284,17 @@ pub struct Local<S> {
     zetad: S,
     se: S,
     ce: S,
-    p0: V3<S>,
+    p0: Xz<S>,
     p1: V3<S>,
     n: V3<S>,
     /// m = p1 × e_n.
-    m: V3<S>,
+    m: Xz<S>,
     /// ∂p0/∂ζ, ∂p0/∂s, ∂p1/∂ζ.
-    p0_z: V3<S>,
-    p0_s: V3<S>,
-    p1_z: V3<S>,
+    p0_z: Xz<S>,
+    p0_s: Xz<S>,
+    p1_z: Xz<S>,
     /// Shape rates ṗ0, ṗ1 (frame rotation excluded).
-    p0d: V3<S>,
+    p0d: Xz<S>,
     p1d: V3<S>,
 }
 
@@ -375,21 +374,21 @@ pub fn normal_at<S: Real>(g: &Geom, st: &Station, sh: &ShapeState<S>, fr: &Frame
     let sx = s * x0;
     let c0 = p0.cross(&n);
     let om = fr.omega;
-    let (om_n, om_m, om_p1) = (om.dot(&n), om.dot(&m), om.dot(&p1));
+    let (om_n, om_m, om_p1) = (om.dot(&n), m.dot(&om), om.dot(&p1));
     let sxc = sx * ce;
     NormalKin {
         j0n: [fr.a.dot(&c0), c0.x, sxc],
-        j1n: [fr.a.dot(&m), m.x],
+        j1n: [fr.a.dot_xz(&m), m.x],
         v: om.dot(&c0) + sxc * zd,
         u: -om.dot(&p0.cross(&p1)) - sx * se * zd,
         omega: -om_m - etad,
         k0n: fr.omega_dot_vel.dot(&c0)
-            + om_n * om.dot(&p0)
+            + om_n * p0.dot(&om)
             + om.norm_squared() * sz * ce * r0
             + (sx * se * zd * om_m - sd * om_p1 * x0) * 2.0
             + ce * zd * sd * (2.0 * x0),
-        k1n: fr.omega_dot_vel.dot(&m) + om_n * om_p1 + se * zd * om_p1 * 2.0 - se * ce * zd * zd,
-        up: n.dot(&fr.a),
+        k1n: fr.omega_dot_vel.dot_xz(&m) + om_n * om_p1 + se * zd * om_p1 * 2.0 - se * ce * zd * zd,
+        up: fr.a.dot(&n),
     }
 }
 
@@ -419,7 +418,7 @@ impl<S: Real> Local<S> {
             m,
         } = Pose::at(g, st, sh);
         let sx = s * x0;
-        let p0_z = V3::new(-(sx * sz), S::from(0.0), sx * cz);
+        let p0_z = Xz::new(-(sx * sz), sx * cz);
         let p0_s = m.scale(x0);
         let p1_z = m * (-se);
         Local {
@@ -449,7 +448,9 @@ impl<S: Real> Local<S> {
     pub fn accel(&self, fr: &Frame<S>, wdd: &[S; NDOF]) -> (V3<S>, V3<S>) {
         let nn = self.nn;
         let om = fr.omega;
-        let om_dot = fr.omega_dot_vel + fr.a * wdd[dof::PHI_W] + V3::ex() * wdd[dof::ALPHA];
+        // ω̇ = φ̇_w ȧ + φ̈_w a + α̈ e_x.
+        let (odv, a, phidd) = (fr.omega_dot_vel, fr.a, wdd[dof::PHI_W]);
+        let om_dot = V3::new(wdd[dof::ALPHA], odv.y + a.y * phidd, odv.z + a.z * phidd);
         let etadd = wdd[dof::ETA1] * nn[0] + wdd[dof::ETA2] * nn[1];
         let zetadd = wdd[dof::ZETA1] * nn[0] + wdd[dof::ZETA2] * nn[1];
         let sdd = wdd[dof::U] * self.inv_span;
@@ -459,13 +460,13 @@ impl<S: Real> Local<S> {
         // Second shape derivatives, with m_ζ = ∂m/∂ζ = (−sin ζ, 0, cos ζ):
         // ∂²p0/∂ζ² = −s x0 m, ∂²p0/∂ζ∂s = x0 m_ζ,
         // ∂²p1/∂η² = −p1, ∂²p1/∂η∂ζ = −cos η m, ∂²p1/∂ζ² = −sin η m_ζ.
-        let mz = V3::new(-self.m.z, S::from(0.0), self.m.x);
+        let mz = Xz::new(-self.m.z, self.m.x);
         let p0dd = self.m * (-(s * (zd * zd) * x0)) + mz * (zd * sd * (2.0 * x0));
         let p1dd =
             self.p1 * (-(ed * ed)) - self.m * (ed * zd * self.ce * 2.0) - mz * (zd * zd * self.se);
-        let a0 = om_dot.cross(&self.p0)
-            + om.cross(&om.cross(&self.p0))
-            + om.cross(&self.p0d).scale(2.0)
+        let a0 = self.p0.crossed(&om_dot)
+            + om.cross(&self.p0.crossed(&om))
+            + self.p0d.crossed(&om).scale(2.0)
             + p0dd
             + self.p0_s * sdd
             + self.p0_z * zetadd;

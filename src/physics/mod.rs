@@ -9,6 +9,7 @@ pub mod jet;
 pub mod kinematics;
 pub mod model;
 pub mod modes;
+pub mod plane;
 pub mod structure;
 
 /// Number of wing degrees of freedom, `w = [φ_w, α, η1, η2, u, ζ1, ζ2]`.

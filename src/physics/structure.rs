@@ -18,7 +18,7 @@ use num_dual::{gradient, hessian, DualNum};
 use super::geometry::Station;
 use super::jet::{Jet, Real};
 use super::kinematics::Kin;
-use super::{DofMat, DofVec};
+use super::{DofMat, DofVec, NDOF};
 
 /// Elastic plate constants.
 #[derive(Clone, Copy, Debug)]
@@ -335,14 +335,21 @@ impl MassMoments {
         j0a0 * m0 + (j0a1 + j1a0) * m1 + j1a1 * m2
     }
 
-    /// Per-unit-span mass matrix ∫ ρh JᵀJ dy0.
+    /// Per-unit-span mass matrix ∫ ρh JᵀJ dy0 (J = J0 + y0 J1), formed for
+    /// i ≤ j and mirrored (each entry is symmetric in i and j as written).
     pub fn matrix(&self, k: &Kin) -> DofMat {
         let [m0, m1, m2] = self.0;
-        DofMat::from_fn(|i, j| {
-            m0 * k.j0[i].dot(&k.j0[j])
-                + m1 * (k.j0[i].dot(&k.j1[j]) + k.j1[i].dot(&k.j0[j]))
-                + m2 * k.j1[i].dot(&k.j1[j])
-        })
+        let mut m = DofMat::zeros();
+        for j in 0..NDOF {
+            for i in 0..=j {
+                let v = m0 * k.j0[i].dot(&k.j0[j])
+                    + m1 * (k.j0[i].dot(&k.j1[j]) + k.j1[i].dot(&k.j0[j]))
+                    + m2 * k.j1[i].dot(&k.j1[j]);
+                m[(i, j)] = v;
+                m[(j, i)] = v;
+            }
+        }
+        m
     }
 
     /// Per-unit-span kinetic energy ½ ∫ ρh |ṙ|² dy0.
