@@ -1,5 +1,5 @@
 //! `flapopt front` through the binary, with small numerics (10 strips, 100
-//! steps per cycle) and a budget of 6 simulations per optimisation.
+//! or 200 steps per cycle).
 
 mod common;
 
@@ -47,6 +47,8 @@ fn front_csv_png_and_monotone_pl() {
             "mean_power_w",
             "lift_per_power_n_per_w",
             "evaluations",
+            "method",
+            "budget",
             "feasible",
             "design_from_min_lift_n"
         ]
@@ -64,11 +66,14 @@ fn front_csv_png_and_monotone_pl() {
         }
         let mut previous = f64::INFINITY;
         for r in mine {
-            let evaluations = num(r, 8).unwrap();
-            assert!((1.0..=6.0).contains(&evaluations), "budget 6: {r:?}");
+            let (evaluations, budget) = (num(r, 8).unwrap(), num(r, 10).unwrap());
+            // --budget 6 caps every optimisation; a lift the way up
+            // passed has two.
+            assert!(budget == 6.0 || budget == 12.0, "{r:?}");
+            assert!((1.0..=budget).contains(&evaluations), "{r:?}");
             // k_phi: present for the compliant thorax, empty for the rigid one.
             assert_eq!(r[3].is_empty(), thorax == "rigid", "{r:?}");
-            if &r[9] == "true" {
+            if &r[11] == "true" {
                 let (lift, power, pl) =
                     (num(r, 5).unwrap(), num(r, 6).unwrap(), num(r, 7).unwrap());
                 assert!(
@@ -76,7 +81,7 @@ fn front_csv_png_and_monotone_pl() {
                     "feasible lift: {r:?}"
                 );
                 assert!(
-                    num(r, 10).unwrap() >= num(r, 1).unwrap(),
+                    num(r, 12).unwrap() >= num(r, 1).unwrap(),
                     "found at this or a higher lift"
                 );
                 // PL = L̄/P̄ (net power, the benchmark's measure).
@@ -124,5 +129,106 @@ fn bad_front_input_is_one_line() {
         assert!(lines[0].starts_with("error: --min-lift "), "{}", lines[0]);
         assert!(lines[0].contains(needle), "{}", lines[0]);
         assert!(run.stdout.is_empty());
+    }
+}
+
+/// The front.csv rows of one `front --out dir` run with `extra` arguments
+/// (`dir` removed afterwards).
+fn front_rows(dir: &std::path::Path, extra: &[&str]) -> Vec<FrontCsvRow> {
+    let out = dir.display().to_string();
+    let mut args = vec!["front", "--out", &out];
+    args.extend(extra);
+    let run = flapopt(&args);
+    assert!(run.success, "{}", run.stderr);
+    let mut reader = csv::Reader::from_path(dir.join("front.csv")).expect("front.csv");
+    let header: Vec<String> = reader.headers().unwrap().iter().map(String::from).collect();
+    let col = |name: &str| header.iter().position(|h| h == name).expect(name);
+    let rows = reader
+        .records()
+        .map(|r| {
+            let r = r.unwrap();
+            let num = |name: &str| r[col(name)].parse::<f64>().unwrap_or(f64::NAN);
+            FrontCsvRow {
+                thorax: r[col("thorax")].to_string(),
+                min_lift: num("min_lift_n"),
+                pl: num("lift_per_power_n_per_w"),
+                lift: num("mean_lift_n"),
+                evaluations: num("evaluations") as usize,
+                method: r[col("method")].to_string(),
+                budget: num("budget") as usize,
+                feasible: &r[col("feasible")] == "true",
+                from: num("design_from_min_lift_n"),
+            }
+        })
+        .collect();
+    std::fs::remove_dir_all(dir).unwrap();
+    rows
+}
+
+#[derive(Debug)]
+struct FrontCsvRow {
+    thorax: String,
+    min_lift: f64,
+    pl: f64,
+    lift: f64,
+    evaluations: usize,
+    method: String,
+    budget: usize,
+    feasible: bool,
+    from: f64,
+}
+
+/// Without `--method`, the lifts between the highest and the lowest step
+/// with sqp from their neighbour's optimum: at each of them the front is
+/// within 0.1 % in PL of the global method's own optimisation at that lift
+/// (`flapopt optimize --min-lift`, 100 simulations), for at most a step's
+/// budget, and a step that found its own design ends on the lift
+/// constraint (the KKT point: PL falls with the required lift, so the
+/// constraint is active there). Measured (rigid thorax, 10 strips, 200
+/// steps per cycle): PL 0.21938 and 0.21103 N/W at 15 and 20 mN, equal to
+/// the global method's to 4 digits, in 45 (a step down and a step up) and
+/// 9 simulations; the lift met to 4e-8.
+#[test]
+fn front_steps_with_sqp_between_global_ends() {
+    let small = [
+        "--set",
+        "thorax.model=rigid",
+        "--set",
+        "numerics.strips=10",
+        "--set",
+        "numerics.steps_per_cycle=200",
+    ];
+    let mut args = small.to_vec();
+    args.extend(["--min-lift", "0.01..0.025:4"]);
+    let rows = front_rows(&scratch("front-stepped"), &args);
+    assert_eq!(rows.len(), 4);
+    for r in &rows {
+        assert!(r.feasible && r.thorax == "rigid", "{r:?}");
+        assert!(r.evaluations <= r.budget, "{r:?}");
+        if r.min_lift == 0.01 || r.min_lift == 0.025 {
+            assert_eq!((r.method.as_str(), r.budget), ("global", 100), "{r:?}");
+            continue;
+        }
+        // One step down, and one up where the way up passed.
+        assert_eq!(r.method, "sqp", "{r:?}");
+        assert!(r.budget == 30 || r.budget == 60, "{r:?}");
+        if r.from == r.min_lift {
+            assert!(
+                (r.lift / r.min_lift - 1.0).abs() <= 1e-6,
+                "lift active: {r:?}"
+            );
+        }
+        let lift = r.min_lift.to_string();
+        let mut args = small.to_vec();
+        args.extend(["optimize", "--min-lift", &lift, "--format", "json"]);
+        args.rotate_left(small.len());
+        let run = flapopt(&args);
+        assert!(run.success, "{}", run.stderr);
+        let v: serde_json::Value = serde_json::from_str(&run.stdout).unwrap();
+        let global = v["best"]["lift_per_power_n_per_w"].as_f64().unwrap();
+        assert!(
+            r.pl >= global * (1.0 - 1e-3),
+            "stepped {r:?} vs global {global}"
+        );
     }
 }

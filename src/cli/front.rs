@@ -8,7 +8,27 @@
 //! below it, the neighbour's design is kept instead: the best PL found is
 //! then non-increasing in the required lift by construction, and the row
 //! says which lift's optimisation found it.
-
+//!
+//! Which method runs where:
+//!
+//! - With `--method M`, M runs at every lift, with the whole budget.
+//! - Without it, the problem's method (`optimize.method`, default global)
+//!   runs at the highest and at the lowest lift. Where the problem gives
+//!   an exact gradient at the first feasible optimum
+//!   ([`ConstrainedProblem::gradient`]; the wing design problem does
+//!   wherever its orbit derivative exists), every lift between them with a
+//!   feasible neighbour *steps*: the gradient method `sqp` from the
+//!   neighbour's optimum, with at most [`STEP_BUDGET`] simulations
+//!   (never more than the budget). Then
+//!   the way up: from the lowest lift's own optimum, `sqp` steps up (each
+//!   from the last one's optimum) for as long as each beats the way down
+//!   at its lift by more than [`UPWARD_GAIN`], following a basin that only
+//!   the lower lifts reach (the best design can change basin along the
+//!   front, where no local step follows it). Without a gradient the
+//!   problem's method runs at every lift, as with `--method`.
+//!
+//! Each row names its method, and its evaluations and budget sum the
+//! lift's optimisations (two where the way up passed it).
 use std::io::Write;
 
 use clap::Args;
@@ -19,8 +39,8 @@ use super::control::{interrupted, interruption, Control, RunDir};
 use super::optimize::{run_logged, settings, RunArgs};
 use super::progress::Progress;
 use super::{CliError, Format, ProblemArgs};
-use crate::design::{DesignVariable, PowerMeasure, RunChoice};
-use crate::optimize::StopReason;
+use crate::design::{DesignVariable, PowerMeasure, RunChoice, WingDesign};
+use crate::optimize::{ConstrainedProblem, Method, Record, Settings, StopReason};
 use crate::output::{to_json, write_text, VERSION};
 use crate::params::ThoraxModel;
 use crate::plot::front::write_front_png;
@@ -41,6 +61,12 @@ pub struct FrontArgs {
     #[command(flatten)]
     pub control: Control,
 }
+
+/// The budget of a stepped lift (method `sqp` from the neighbour's
+/// optimum). Measured with 40 allowed on the fronts of the benchmark
+/// (0.01..0.03:5, steps of 17–50 % in lift) and the RoboBee (2e-4..6e-4:5),
+/// both thoraxes: a step reached its final PL in 1–26 simulations.
+pub const STEP_BUDGET: usize = 30;
 
 /// `A..B:N` as N evenly spaced values from A to B (A > 0, B > A, N ≥ 2).
 pub fn parse_lift_range(text: &str) -> Result<Vec<f64>, String> {
@@ -143,8 +169,18 @@ pub(super) fn run(args: &FrontArgs, stdout: &mut dyn Write) -> Result<(), CliErr
     }
     let first = settings(&own.design(Some(lifts[0])).map_err(in_problem)?, &choice)?;
     let per_run = first.budget;
+    // Without --method, the lifts between the highest and the lowest step
+    // with sqp where the problem gives gradients (the bar's length assumes
+    // it does, and no way up).
+    let stepping = args.run.method.is_none();
+    let step = if stepping {
+        per_run.min(STEP_BUDGET)
+    } else {
+        per_run
+    };
+    let per_thorax = 2 * per_run + step * (lifts.len() - 2);
     let progress = Progress::new(
-        Some(per_run * lifts.len() * thoraxes.len()),
+        Some(per_thorax * thoraxes.len()),
         args.problem.format == Format::Text,
     );
     let mut rows = Vec::new();
@@ -155,6 +191,7 @@ pub(super) fn run(args: &FrontArgs, stdout: &mut dyn Write) -> Result<(), CliErr
         let context = Context {
             lifts: &lifts,
             choice: &choice,
+            stepping,
             progress: &progress,
             journal,
             in_problem: &in_problem,
@@ -215,16 +252,19 @@ pub(super) fn run(args: &FrontArgs, stdout: &mut dyn Write) -> Result<(), CliErr
     let text = match args.problem.format {
         Format::Json => to_json(&report)?,
         Format::Text => {
+            let methods = match stepping {
+                true => format!(
+                    "{}, budget {per_run}, at the highest and the lowest lift; sqp, budget {step}, stepping between them where the problem gives gradients",
+                    first.method
+                ),
+                false => format!("{}, budget {per_run}, per optimisation", first.method),
+            };
             let mut t = format!(
-                "flapopt {VERSION} front: {} ({} lifts × {} thorax{}, {} per optimisation)\n",
+                "flapopt {VERSION} front: {} ({} lifts × {} thorax{}; {methods})\n",
                 args.problem.origin(),
                 lifts.len(),
                 thoraxes.len(),
                 if thoraxes.len() == 1 { "" } else { "es" },
-                choice.method.map_or_else(
-                    || format!("default method, budget {per_run}"),
-                    |m| format!("{m}, budget {per_run}")
-                ),
             );
             t.push_str(&front_text(&rows));
             for path in written {
@@ -241,6 +281,8 @@ pub(super) fn run(args: &FrontArgs, stdout: &mut dyn Write) -> Result<(), CliErr
 struct Context<'a> {
     lifts: &'a [f64],
     choice: &'a RunChoice,
+    /// Whether lower lifts may step (no `--method`).
+    stepping: bool,
     progress: &'a Progress,
     journal: Option<&'a Journal>,
     in_problem: &'a (dyn Fn(crate::design::DesignError) -> CliError + Sync),
@@ -262,96 +304,160 @@ fn front_of(
     tally: &mut Tally,
 ) -> Result<Vec<FrontRow>, CliError> {
     let (lifts, in_problem) = (cx.lifts, cx.in_problem);
-    let mut rows = Vec::with_capacity(lifts.len());
-    // The previous (higher-lift) optimum: start point, and fallback design.
-    let mut neighbour: Option<Found> = None;
-    let mut start: Option<Vec<f64>> = None;
-    for (i, &lift) in lifts.iter().enumerate().rev() {
-        let design = problem.design(Some(lift)).map_err(in_problem)?;
-        if i + 1 == lifts.len() {
+    let last = lifts.len() - 1;
+    let mut rows: Vec<Option<Found>> = vec![None; lifts.len()];
+    // The budget of a stepped lift, once the first feasible optimum (of
+    // the problem's method) has shown that the problem gives gradients.
+    let mut stepping: Option<usize> = None;
+    // Down: the problem's method at the highest lift, steps below it, the
+    // problem's method again at the lowest.
+    for i in (0..=last).rev() {
+        let design = problem.design(Some(lifts[i])).map_err(in_problem)?;
+        if i == last {
             for notice in design.notices() {
                 eprintln!("{notice}");
             }
         }
+        let neighbour = rows.get(i + 1).cloned().flatten();
         let mut s = settings(&design, cx.choice)?;
-        if start.is_some() {
-            s.start = start.clone();
-        }
-        let id = format!("{thorax:?}@{lift}");
-        let run = run_logged(
-            &design,
-            &s,
-            cx.progress,
-            None,
-            cx.journal.map(|j| (j, &*id)),
-        )?;
-        tally.reused += run.reused;
-        if interrupted() && run.stop_reason == StopReason::Interrupted {
-            tally.stopped = true;
-            break;
-        }
-        let shown = run.best_record().or(run.least_violation_record());
-        let mut found = shown.map(|rec| {
-            let result = design.result_at(&rec.x);
-            Found {
-                x: rec.x.clone(),
-                row: FrontRow {
-                    thorax,
-                    min_lift_n: lift,
-                    variables: design
-                        .variables()
-                        .iter()
-                        .map(|(v, _)| *v)
-                        .zip(design.to_physical(&rec.x))
-                        .collect(),
-                    mean_lift_n: result.as_ref().map(|r| r.mean_lift_n),
-                    mean_power_w: result.as_ref().map(|r| r.mean_power_w),
-                    lift_per_power_n_per_w: rec.objective(),
-                    evaluations: run.evaluations,
-                    feasible: rec.is_feasible(),
-                    design_from_min_lift_n: lift,
-                },
-            }
-        });
-        // The neighbour's feasible optimum, if better than this optimisation's.
-        if let Some(n) = neighbour.as_ref().filter(|n| n.row.feasible) {
-            let own_pl = found
-                .as_ref()
-                .filter(|f| f.row.feasible)
-                .and_then(|f| f.row.lift_per_power_n_per_w);
-            if own_pl.is_none_or(|pl| n.row.lift_per_power_n_per_w.is_some_and(|npl| npl > pl)) {
-                found = Some(Found {
-                    x: n.x.clone(),
-                    row: FrontRow {
-                        min_lift_n: lift,
-                        evaluations: run.evaluations,
-                        ..n.row.clone()
-                    },
-                });
+        if let Some(n) = neighbour.as_ref().filter(|n| !n.x.is_empty()) {
+            s.start = Some(n.x.clone());
+            if let (Some(budget), true, true) = (stepping, n.row.feasible, i > 0) {
+                s.method = Method::Sqp;
+                s.budget = budget;
             }
         }
-        let row = match found {
-            Some(f) => {
-                start = Some(f.x.clone());
-                neighbour = Some(f.clone());
-                f.row
-            }
-            None => FrontRow {
-                thorax,
-                min_lift_n: lift,
-                variables: Vec::new(),
-                mean_lift_n: None,
-                mean_power_w: None,
-                lift_per_power_n_per_w: None,
-                evaluations: run.evaluations,
-                feasible: false,
-                design_from_min_lift_n: lift,
-            },
+        let id = format!("{thorax:?}@{}", lifts[i]);
+        let Some(mut found) = optimise(&design, &s, cx, tally, &id, (thorax, lifts[i]))? else {
+            return Ok(finished(rows));
         };
-        rows.push(row);
+        if stepping.is_none() && cx.stepping && gives_gradient(&design, &found) {
+            stepping = Some(STEP_BUDGET.min(s.budget));
+        }
+        if let Some(n) = &neighbour {
+            inherit(&mut found, n);
+        }
+        rows[i] = Some(found);
     }
-    rows.reverse();
-    Ok(rows)
+    // Up, while a step from the lowest lift's optimum beats the way down
+    // (another basin): each step from the previous one's optimum.
+    if let Some(budget) = stepping {
+        let mut from = rows[0]
+            .clone()
+            .filter(|f| f.row.feasible && f.row.design_from_min_lift_n == lifts[0]);
+        for i in 1..last {
+            let Some(start) = from.take() else { break };
+            let design = problem.design(Some(lifts[i])).map_err(in_problem)?;
+            let mut s = settings(&design, cx.choice)?;
+            (s.method, s.budget, s.start) = (Method::Sqp, budget, Some(start.x));
+            let id = format!("{thorax:?}@{}/up", lifts[i]);
+            let Some(up) = optimise(&design, &s, cx, tally, &id, (thorax, lifts[i]))? else {
+                return Ok(finished(rows));
+            };
+            let Some(down) = rows[i].as_mut() else { break };
+            down.row.evaluations += up.row.evaluations;
+            down.row.budget += up.row.budget;
+            if up.row.feasible && better(&up.row, &down.row, UPWARD_GAIN) {
+                let spent = (down.row.evaluations, down.row.budget);
+                *down = up;
+                (down.row.evaluations, down.row.budget) = spent;
+                from = Some(down.clone());
+            }
+        }
+    }
+    // A feasible design of a higher lift is feasible at every lower one:
+    // kept where it beats that lift's own.
+    for i in (0..last).rev() {
+        if let (Some(n), Some(r)) = (rows[i + 1].clone(), rows[i].as_mut()) {
+            inherit(r, &n);
+        }
+    }
+    Ok(finished(rows))
+}
+
+/// The design of the higher lift's row `n` in `r` where it is feasible and
+/// beats `r`'s own (it is feasible at `r`'s lower lift too); `r` keeps its
+/// lift and what its optimisations spent.
+fn inherit(r: &mut Found, n: &Found) {
+    if n.row.feasible && (!r.row.feasible || better(&n.row, &r.row, 0.0)) {
+        r.x = n.x.clone();
+        r.row = FrontRow {
+            min_lift_n: r.row.min_lift_n,
+            evaluations: r.row.evaluations,
+            method: r.row.method,
+            budget: r.row.budget,
+            ..n.row.clone()
+        };
+    }
+}
+
+/// The least relative gain in PL over the way down for which the way up
+/// goes on (a step into the same basin ends at the same PL to ~10⁻⁸).
+const UPWARD_GAIN: f64 = 1e-4;
+
+/// Whether `a` has a higher PL than `b` by more than the fraction `gain`.
+fn better(a: &FrontRow, b: &FrontRow, gain: f64) -> bool {
+    match (a.lift_per_power_n_per_w, b.lift_per_power_n_per_w) {
+        (Some(pa), Some(pb)) => pa > pb * (1.0 + gain),
+        (Some(_), None) => true,
+        _ => false,
+    }
+}
+
+/// The finished rows, in ascending required lift.
+fn finished(rows: Vec<Option<Found>>) -> Vec<FrontRow> {
+    rows.into_iter().flatten().map(|f| f.row).collect()
+}
+
+/// One optimisation of `thorax` at required lift `lift`: the best feasible point, else the least
+/// violation (a row without a design when every simulation failed);
+/// `None` when Ctrl-C stopped it.
+fn optimise(
+    design: &WingDesign,
+    s: &Settings,
+    cx: &Context<'_>,
+    tally: &mut Tally,
+    id: &str,
+    (thorax, lift): (ThoraxModel, f64),
+) -> Result<Option<Found>, CliError> {
+    let run = run_logged(design, s, cx.progress, None, cx.journal.map(|j| (j, id)))?;
+    tally.reused += run.reused;
+    if interrupted() && run.stop_reason == StopReason::Interrupted {
+        tally.stopped = true;
+        return Ok(None);
+    }
+    let shown = run.best_record().or(run.least_violation_record());
+    let result = shown.and_then(|rec| design.result_at(&rec.x));
+    Ok(Some(Found {
+        x: shown.map_or_else(Vec::new, |rec| rec.x.clone()),
+        row: FrontRow {
+            thorax,
+            min_lift_n: lift,
+            variables: shown.map_or_else(Vec::new, |rec| {
+                design
+                    .variables()
+                    .iter()
+                    .map(|(v, _)| *v)
+                    .zip(design.to_physical(&rec.x))
+                    .collect()
+            }),
+            mean_lift_n: result.as_ref().map(|r| r.mean_lift_n),
+            mean_power_w: result.as_ref().map(|r| r.mean_power_w),
+            lift_per_power_n_per_w: shown.and_then(Record::objective),
+            evaluations: run.evaluations,
+            method: s.method,
+            budget: s.budget,
+            feasible: shown.is_some_and(Record::is_feasible),
+            design_from_min_lift_n: lift,
+        },
+    }))
+}
+
+/// Whether `design` gives an exact gradient at the feasible optimum `f`
+/// (from the final cycle of its evaluation when that is among the
+/// latest, else from one more simulation).
+fn gives_gradient(design: &WingDesign, f: &Found) -> bool {
+    f.row.feasible && matches!(design.gradient(&f.x), Some(Ok(_)))
 }
 
 #[cfg(test)]

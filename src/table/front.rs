@@ -9,6 +9,7 @@ use serde::Serialize;
 use crate::output::{write_csv_atomic, OutputError};
 use crate::format::{qty, variable};
 use crate::design::DesignVariable;
+use crate::optimize::Method;
 use crate::params::ThoraxModel;
 
 /// The best design found for one thorax at one required lift.
@@ -25,6 +26,10 @@ pub struct FrontRow {
     pub lift_per_power_n_per_w: Option<f64>,
     /// Simulations the optimisation at this lift spent.
     pub evaluations: usize,
+    /// The method of the optimisation at this lift.
+    pub method: Method,
+    /// Its budget (simulations).
+    pub budget: usize,
     pub feasible: bool,
     /// The required lift whose optimisation found this design: a higher
     /// one when the neighbour's optimum (feasible here too) beat this
@@ -53,6 +58,8 @@ pub fn write_front_csv(
         "mean_power_w",
         "lift_per_power_n_per_w",
         "evaluations",
+        "method",
+        "budget",
         "feasible",
         "design_from_min_lift_n",
     ]);
@@ -70,6 +77,8 @@ pub fn write_front_csv(
             opt(r.mean_power_w),
             opt(r.lift_per_power_n_per_w),
             r.evaluations.to_string(),
+            r.method.to_string(),
+            r.budget.to_string(),
             r.feasible.to_string(),
             r.design_from_min_lift_n.to_string(),
         ]);
@@ -105,7 +114,11 @@ pub fn front_text(rows: &[FrontRow]) -> String {
         if !vars.is_empty() {
             let _ = write!(t, "; {}", vars.join(", "));
         }
-        let _ = write!(t, "; {} evaluations", r.evaluations);
+        let _ = write!(
+            t,
+            "; {} evaluations ({}, budget {})",
+            r.evaluations, r.method, r.budget
+        );
         if r.design_from_min_lift_n != r.min_lift_n {
             let _ = write!(t, "; design of L̄ ≥ {}", qty(r.design_from_min_lift_n, "N"));
         }
@@ -141,6 +154,8 @@ pub(crate) mod tests {
             mean_power_w: pl.map(|pl| lift / pl),
             lift_per_power_n_per_w: pl,
             evaluations: 7,
+            method: Method::Sqp,
+            budget: 12,
             feasible: pl.is_some(),
             design_from_min_lift_n: lift,
         }
@@ -163,13 +178,14 @@ pub(crate) mod tests {
         assert_eq!(
             lines[0],
             "thorax,min_lift_n,k_alpha_nm_per_rad,k_phi_nm_per_rad,amplitude_deg,mean_lift_n,\
-             mean_power_w,lift_per_power_n_per_w,evaluations,feasible,design_from_min_lift_n"
+             mean_power_w,lift_per_power_n_per_w,evaluations,method,budget,feasible,design_from_min_lift_n"
         );
         assert_eq!(lines.len(), 5);
-        assert_eq!(lines[2], "compliant,0.02,0.0005,,60,0.02,,,7,false,0.02");
+        assert_eq!(lines[2], "compliant,0.02,0.0005,,60,0.02,,,7,sqp,12,false,0.02");
         let text = front_text(&rows);
         assert!(text.contains("no feasible design"), "{text}");
         assert!(text.contains("PL 0.250 N/W"), "{text}");
+        assert!(text.contains("; 7 evaluations (sqp, budget 12)"), "{text}");
         std::fs::remove_dir_all(&dir).unwrap();
     }
 }
