@@ -65,7 +65,8 @@ pub struct FrontArgs {
 /// The budget of a stepped lift (method `sqp` from the neighbour's
 /// optimum). Measured with 40 allowed on the fronts of the benchmark
 /// (0.01..0.03:5, steps of 17–50 % in lift) and the RoboBee (2e-4..6e-4:5),
-/// both thoraxes: a step reached its final PL in 1–26 simulations.
+/// both thoraxes: a step came within 0.01 % of its final PL in 1–26
+/// simulations (docs/optimizers.md, *sqp: measurements*).
 pub const STEP_BUDGET: usize = 30;
 
 /// `A..B:N` as N evenly spaced values from A to B (A > 0, B > A, N ≥ 2).
