@@ -309,7 +309,7 @@ fn front_of(
     let mut rows: Vec<Option<Found>> = vec![None; lifts.len()];
     // The budget of a stepped lift, once the first feasible optimum (of
     // the problem's method) has shown that the problem gives gradients.
-    let mut stepping: Option<usize> = None;
+    let mut step_budget: Option<usize> = None;
     // Down: the problem's method at the highest lift, steps below it, the
     // problem's method again at the lowest.
     for i in (0..=last).rev() {
@@ -323,7 +323,7 @@ fn front_of(
         let mut s = settings(&design, cx.choice)?;
         if let Some(n) = neighbour.as_ref().filter(|n| !n.x.is_empty()) {
             s.start = Some(n.x.clone());
-            if let (Some(budget), true, true) = (stepping, n.row.feasible, i > 0) {
+            if let (Some(budget), true, true) = (step_budget, n.row.feasible, i > 0) {
                 s.method = Method::Sqp;
                 s.budget = budget;
             }
@@ -332,8 +332,8 @@ fn front_of(
         let Some(mut found) = optimise(&design, &s, cx, tally, &id, (thorax, lifts[i]))? else {
             return Ok(finished(rows));
         };
-        if stepping.is_none() && cx.stepping && gives_gradient(&design, &found) {
-            stepping = Some(STEP_BUDGET.min(s.budget));
+        if step_budget.is_none() && cx.stepping && gives_gradient(&design, &found) {
+            step_budget = Some(STEP_BUDGET.min(s.budget));
         }
         if let Some(n) = &neighbour {
             inherit(&mut found, n);
@@ -342,7 +342,7 @@ fn front_of(
     }
     // Up, while a step from the lowest lift's optimum beats the way down
     // (another basin): each step from the previous one's optimum.
-    if let Some(budget) = stepping {
+    if let Some(budget) = step_budget {
         let mut from = rows[0]
             .clone()
             .filter(|f| f.row.feasible && f.row.design_from_min_lift_n == lifts[0]);
