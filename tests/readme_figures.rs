@@ -237,9 +237,17 @@ fn nano_hummingbird_run_passes_the_ridge_design() {
 #[ignore = "slow (a 5-seed optimisation, about a minute); .ci/run runs it"]
 fn robobee_answer_depends_on_the_seed() {
     let file = Path::new(env!("CARGO_MANIFEST_DIR")).join("problems/robobee.toml");
+    let (best, agreeing, seeds) = seeds_run(&[file.to_str().expect("path")]);
+    near("RoboBee best PL over 5 seeds", best, 0.273, 5e-3);
+    assert!(agreeing >= 3, "{agreeing} of 5 seeds within 1 %: {seeds}");
+}
+
+/// `flapopt optimize --seeds 5 --format json ARGS…`: the best PL of the
+/// five runs, how many agree with it within 1 %, and the `seeds` object.
+fn seeds_run(args: &[&str]) -> (f64, u64, serde_json::Value) {
     let out = std::process::Command::new(env!("CARGO_BIN_EXE_flapopt"))
         .args(["optimize", "--seeds", "5", "--format", "json"])
-        .arg(&file)
+        .args(args)
         .output()
         .expect("flapopt runs");
     assert!(
@@ -248,16 +256,15 @@ fn robobee_answer_depends_on_the_seed() {
         String::from_utf8_lossy(&out.stderr)
     );
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).expect("JSON");
-    let seeds = &v["seeds"];
+    let seeds = v["seeds"].clone();
     let best = seeds["runs"]
         .as_array()
         .expect("runs")
         .iter()
         .filter_map(|row| row["lift_per_power_n_per_w"].as_f64())
         .fold(f64::NAN, f64::max);
-    near("RoboBee best PL over 5 seeds", best, 0.273, 5e-3);
     let agreeing = seeds["agreeing"].as_u64().expect("agreeing");
-    assert!(agreeing >= 3, "{agreeing} of 5 seeds within 1 %: {seeds}");
+    (best, agreeing, seeds)
 }
 
 #[test]
@@ -325,4 +332,34 @@ fn robobee_optimum_is_pitch_driven() {
         let got = mean(part) / lift;
         assert!((got - share).abs() <= 0.01, "{what}: {got} of the lift");
     }
+}
+
+/// docs/optimizers.md: the four-variable benchmark (frequency 15–35 Hz
+/// added) with 2 % structural damping (model.md §5.1), where the plate
+/// modes that ridge the undamped lift decay. `flapopt optimize --set
+/// optimize.variables.frequency_hz.… --set
+/// wing.structural_damping_ratio=0.02 --seeds 5` (measured: 4 of 5 seeds
+/// within 1 % of the best, PL 0.281807 at 80° and 17.3 Hz; the fifth 1.16 %
+/// below) must keep at least 3 of 5 within 1 % and its best within 0.5 %
+/// of 0.2818. Which seed misses is the optimizer's path.
+#[test]
+#[ignore = "slow (a 5-seed optimisation, about half a minute); .ci/run runs it"]
+fn damped_four_variable_benchmark_does_not_depend_on_the_seed() {
+    let (best, agreeing, seeds) = seeds_run(&[
+        "--set",
+        "optimize.variables.frequency_hz.min=15",
+        "--set",
+        "optimize.variables.frequency_hz.max=35",
+        "--set",
+        "optimize.variables.frequency_hz.scale=linear",
+        "--set",
+        "wing.structural_damping_ratio=0.02",
+    ]);
+    near(
+        "damped four-variable best PL over 5 seeds",
+        best,
+        0.2818,
+        5e-3,
+    );
+    assert!(agreeing >= 3, "{agreeing} of 5 seeds within 1 %: {seeds}");
 }
