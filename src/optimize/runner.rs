@@ -255,7 +255,7 @@ struct State {
     reused: usize,
     /// Gradients computed.
     gradients: usize,
-    /// The last KKT test a solver filed.
+    /// Every KKT test the solvers filed, in order.
     kkts: Vec<Kkt>,
 }
 
